@@ -1,0 +1,62 @@
+//! The `sphi` command line. `main` is a thin wrapper around [`run`], which the Python
+//! module also calls for its `sphi` console command.
+
+mod filter_cmd;
+pub mod output;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser, Debug)]
+#[command(name = "sphi", version, about = "SPH-i: de-filtered smoothed particle hydrodynamics", long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Moments, deconvolution coefficients and spectra of a filter (thesis ch. 3, Fig 3.7)
+    Filter(filter_cmd::FilterArgs),
+}
+
+/// Run the CLI on `args` (including the program name); returns the process exit code.
+/// Errors are printed as one line on stderr, never a panic.
+pub fn run<I, T>(args: I) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return code;
+        }
+    };
+    let result = match cli.command {
+        Command::Filter(a) => filter_cmd::run(&a),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("sphi: error: {e}");
+            1
+        }
+    }
+}
+
+/// Errors of the CLI.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    #[error(transparent)]
+    Filter(#[from] sphi_core::FilterError),
+    #[error(transparent)]
+    Kernel(#[from] sphi_core::KernelError),
+    #[error("{0}")]
+    Usage(String),
+    #[error("writing {path}: {source}")]
+    Hdf5 { path: String, source: hdf5::Error },
+    #[error("{0}")]
+    Json(#[from] serde_json::Error),
+}

@@ -1,0 +1,3 @@
+fn main() {
+    std::process::exit(sphi_cli::run(std::env::args_os()));
+}

@@ -1,0 +1,40 @@
+"""sphi — SPH-i, de-filtered smoothed particle hydrodynamics, from Python.
+
+Filters (thesis ch. 3)::
+
+    >>> import sphi, numpy as np
+    >>> t = sphi.filter_moments(kernel="rational", p=9, order=4)
+    >>> round(float(t["L_exact"][1]), 7)
+    -0.034746
+    >>> f = sphi.Filter("wendland-c2", dim=2)
+    >>> float(f.w(np.array([0.0]))[0])  # 7/(4π)
+    0.5570423008216338
+"""
+
+from ._sphi import KERNELS, Filter, __version__, filter_spectrum
+from ._sphi import filter_moments as _filter_moments
+
+__all__ = ["Filter", "filter_moments", "filter_spectrum", "KERNELS", "__version__"]
+
+def filter_moments(kernel="rational", p=None, order=4, dim=2, deconvolution="exact", cutoff=None):
+    """Moments of the exact and approximate deconvolution filters (thesis Fig 3.7).
+
+    Returns a dict with numpy arrays ``J`` (J_k, 3.56), ``M`` (M_k, 3.58), ``L_exact``
+    (L_k = M_k/Θ_k, 3.64), ``M_tilde`` (3.76) for k = 0..order, and ``L_approx`` of shape
+    (order, order+1) with ``L_approx[n-1, k]`` the k-th moment of φ_n (3.80).
+
+    ``p`` is the rational kernel's exponent (default 9); even p triggers a ``UserWarning``
+    (app. B admits odd p only). Bad names or parameters raise ``ValueError``.
+
+    >>> import sphi
+    >>> t = sphi.filter_moments("rational", p=9, order=2)
+    >>> t["L_approx"].shape
+    (2, 3)
+    """
+    d = _filter_moments(kernel=kernel, p=p, order=order, dim=dim, deconvolution=deconvolution, cutoff=cutoff)
+    if d["warnings"]:
+        import warnings
+
+        for w in d["warnings"]:
+            warnings.warn(w, UserWarning, stacklevel=2)
+    return d
