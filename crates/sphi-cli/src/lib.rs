@@ -3,18 +3,31 @@
 
 mod filter_cmd;
 pub mod output;
+pub mod run_cmd;
 
 use clap::{Parser, Subcommand};
 
 #[derive(Parser, Debug)]
-#[command(name = "sphi", version, about = "SPH-i: de-filtered smoothed particle hydrodynamics", long_about = None)]
+#[command(
+    name = "sphi",
+    version,
+    about = "SPH-i: de-filtered smoothed particle hydrodynamics",
+    long_about = None,
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true
+)]
 pub struct Cli {
     #[command(subcommand)]
-    pub command: Command,
+    pub command: Option<Command>,
+    /// `sphi CASE.toml [--set k=v] [--out DIR]` is `sphi run CASE.toml ...`
+    #[command(flatten)]
+    pub run: Option<run_cmd::RunArgs>,
 }
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// Run a case file
+    Run(run_cmd::RunArgs),
     /// Moments, deconvolution coefficients and spectra of a filter (thesis ch. 3, Fig 3.7)
     Filter(filter_cmd::FilterArgs),
 }
@@ -34,8 +47,10 @@ where
             return code;
         }
     };
-    let result = match cli.command {
-        Command::Filter(a) => filter_cmd::run(&a),
+    let result = match (cli.command, cli.run) {
+        (Some(Command::Filter(a)), _) => filter_cmd::run(&a),
+        (Some(Command::Run(a)), _) | (None, Some(a)) => run_cmd::run(&a),
+        (None, None) => Err(CliError::Usage("give a case file (sphi CASE.toml) or a command; see sphi --help".into())),
     };
     match result {
         Ok(()) => 0,
@@ -59,4 +74,10 @@ pub enum CliError {
     Hdf5 { path: String, source: hdf5::Error },
     #[error("{0}")]
     Json(#[from] serde_json::Error),
+    #[error("{0}")]
+    Case(String),
+    #[error("{0}")]
+    Solver(String),
+    #[error("{0}")]
+    Io(String),
 }

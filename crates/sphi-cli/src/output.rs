@@ -65,3 +65,196 @@ pub fn write_filter_profiles(
     put("identity", &ident, &[rows, k.len()])?;
     Ok(())
 }
+
+/// Everything a run writes into its directory: particles.h5 + particles.xdmf (snapshots),
+/// probes.csv, energy.csv, summary.json and case.toml (the resolved case).
+pub struct RunOutput {
+    dir: std::path::PathBuf,
+    h5: hdf5::File,
+    probes: std::io::BufWriter<std::fs::File>,
+    energy: std::io::BufWriter<std::fs::File>,
+    snapshots: Vec<(f64, u64, usize)>,
+    last_step: Option<u64>,
+}
+
+fn io_err(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
+    move |e| CliError::Io(format!("{}: {e}", path.display()))
+}
+
+/// Write a file atomically (temporary + rename), so a reader never sees half of it.
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), CliError> {
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text).map_err(io_err(&tmp))?;
+    std::fs::rename(&tmp, path).map_err(io_err(path))
+}
+
+impl RunOutput {
+    pub fn create(dir: &Path, case: &sphi_core::case::Case, world: &sphi_core::world::World<2>) -> Result<Self, CliError> {
+        use std::io::Write;
+        std::fs::create_dir_all(dir).map_err(io_err(dir))?;
+        write_atomic(&dir.join("case.toml"), &case.to_toml())?;
+        let h5path = dir.join("particles.h5");
+        let e = h5err(&h5path);
+        let h5 = hdf5::File::create(&h5path).map_err(&e)?;
+        let text = case.to_toml().parse::<hdf5::types::VarLenUnicode>().unwrap_or_default();
+        h5.new_attr::<hdf5::types::VarLenUnicode>().create("case").and_then(|a| a.write_scalar(&text)).map_err(&e)?;
+        let units = "position m; velocity m/s; density kg/m^3; pressure Pa; mass kg (per unit depth in 2D); time s"
+            .parse::<hdf5::types::VarLenUnicode>()
+            .unwrap_or_default();
+        h5.new_attr::<hdf5::types::VarLenUnicode>().create("units").and_then(|a| a.write_scalar(&units)).map_err(&e)?;
+        let vers = sphi_core::VERSION.parse::<hdf5::types::VarLenUnicode>().unwrap_or_default();
+        h5.new_attr::<hdf5::types::VarLenUnicode>().create("sphi_version").and_then(|a| a.write_scalar(&vers)).map_err(&e)?;
+        let ppath = dir.join("probes.csv");
+        let mut probes = std::io::BufWriter::new(std::fs::File::create(&ppath).map_err(io_err(&ppath))?);
+        let mut header = String::from("time");
+        for p in &case.probe {
+            header.push(',');
+            header.push_str(&p.name);
+        }
+        writeln!(probes, "{header}").map_err(io_err(&ppath))?;
+        probes.flush().map_err(io_err(&ppath))?;
+        let epath = dir.join("energy.csv");
+        let mut energy = std::io::BufWriter::new(std::fs::File::create(&epath).map_err(io_err(&epath))?);
+        writeln!(energy, "time,kinetic,potential,boundary_work,fluid_particles").map_err(io_err(&epath))?;
+        energy.flush().map_err(io_err(&epath))?;
+        let _ = world;
+        Ok(RunOutput { dir: dir.to_path_buf(), h5, probes, energy, snapshots: Vec::new(), last_step: None })
+    }
+
+    pub fn probe_row(&mut self, t: f64, values: &[f64]) -> Result<(), CliError> {
+        use std::io::Write;
+        let path = self.dir.join("probes.csv");
+        let mut row = format!("{t:.9e}");
+        for v in values {
+            row.push_str(&format!(",{v:.9e}"));
+        }
+        writeln!(self.probes, "{row}").map_err(io_err(&path))?;
+        self.probes.flush().map_err(io_err(&path))
+    }
+
+    pub fn energy_row(&mut self, w: &sphi_core::world::World<2>) -> Result<(), CliError> {
+        use std::io::Write;
+        let path = self.dir.join("energy.csv");
+        writeln!(
+            self.energy,
+            "{:.9e},{:.9e},{:.9e},{:.9e},{}",
+            w.time,
+            w.kinetic_energy(),
+            w.potential_energy(),
+            w.boundary_work,
+            w.particles.count(sphi_core::particles::Kind::Fluid)
+        )
+        .map_err(io_err(&path))?;
+        self.energy.flush().map_err(io_err(&path))
+    }
+
+    pub fn snapshot_if_new(&mut self, w: &sphi_core::world::World<2>) -> Result<(), CliError> {
+        if self.last_step != Some(w.step) {
+            self.snapshot(w)?;
+        }
+        Ok(())
+    }
+
+    /// Append snapshot k as group /snapshot_00000k and rewrite the XDMF index.
+    pub fn snapshot(&mut self, w: &sphi_core::world::World<2>) -> Result<(), CliError> {
+        let path = self.dir.join("particles.h5");
+        let e = h5err(&path);
+        let k = self.snapshots.len();
+        let name = format!("snapshot_{k:06}");
+        let g = self.h5.create_group(&name).map_err(&e)?;
+        g.new_attr::<f64>().create("time").and_then(|a| a.write_scalar(&w.time)).map_err(&e)?;
+        g.new_attr::<u64>().create("step").and_then(|a| a.write_scalar(&w.step)).map_err(&e)?;
+        let p = &w.particles;
+        let n = p.len();
+        let vec2 = |v: &[sphi_core::particles::Vector<2>]| -> Vec<f64> { v.iter().flat_map(|x| [x[0], x[1]]).collect() };
+        let put2 = |nm: &str, data: Vec<f64>| g.new_dataset::<f64>().shape([n, 2]).create(nm).and_then(|d| d.write_raw(&data));
+        let put1 = |nm: &str, data: &[f64]| g.new_dataset::<f64>().shape([n]).create(nm).and_then(|d| d.write_raw(data));
+        put2("position", vec2(&p.pos)).map_err(&e)?;
+        put2("velocity", vec2(&p.vel)).map_err(&e)?;
+        put2("velocity_smoothed", vec2(&p.vel_s)).map_err(&e)?;
+        put1("density", &p.rho).map_err(&e)?;
+        put1("pressure", &p.p).map_err(&e)?;
+        put1("density_smoothed", &p.rho_s).map_err(&e)?;
+        put1("pressure_smoothed", &p.p_s).map_err(&e)?;
+        put1("mass", &p.mass).map_err(&e)?;
+        let kind: Vec<i32> = p.kind.iter().map(|k| *k as u8 as i32).collect();
+        g.new_dataset::<i32>().shape([n]).create("kind").and_then(|d| d.write_raw(&kind)).map_err(&e)?;
+        g.new_dataset::<i32>().shape([n]).create("flag").and_then(|d| d.write_raw(&p.flag)).map_err(&e)?;
+        self.h5.flush().map_err(&e)?;
+        self.snapshots.push((w.time, w.step, n));
+        self.last_step = Some(w.step);
+        write_atomic(&self.dir.join("particles.xdmf"), &xdmf(&self.snapshots))
+    }
+
+    pub fn summary(
+        &self,
+        case: &sphi_core::case::Case,
+        w: &sphi_core::world::World<2>,
+        wall: f64,
+        fluid0: usize,
+        status: &str,
+    ) -> Result<(), CliError> {
+        use sphi_core::particles::Kind;
+        let mut kinds = serde_json::Map::new();
+        for k in Kind::ALL {
+            kinds.insert(k.name().into(), w.particles.count(k).into());
+        }
+        let v = serde_json::json!({
+            "case": case.name,
+            "status": status,
+            "particles": kinds,
+            "fluid_particles_lost": fluid0 as i64 - w.particles.count(Kind::Fluid) as i64,
+            "steps": w.step,
+            "simulated_time": w.time,
+            "wall_time_s": wall,
+            "particle_steps_per_s": w.step as f64 * w.particles.len() as f64 / wall.max(1e-9),
+            "threads": rayon::current_num_threads(),
+            "sphi_version": sphi_core::VERSION,
+            "h": w.params.h,
+            "dx": w.params.dx,
+            "sound_speed": w.params.c,
+            "kernel": case.sph.kernel,
+            "order": case.sph.order,
+            "neighbour_search": w.neighbour_search_name(),
+            "mean_neighbours": w.neighbours.pairs() as f64 / w.particles.len().max(1) as f64,
+            "snapshots": self.snapshots.len(),
+        });
+        write_atomic(&self.dir.join("summary.json"), &serde_json::to_string_pretty(&v)?)
+    }
+}
+
+/// The XDMF 3 index of all snapshots: a temporal collection of polyvertex grids whose
+/// arrays live in particles.h5 (ParaView: "Xdmf3ReaderT" / "XDMF Reader").
+pub fn xdmf(snaps: &[(f64, u64, usize)]) -> String {
+    let mut s = String::from(
+        "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n  <Domain>\n    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
+    );
+    for (k, (t, _step, n)) in snaps.iter().enumerate() {
+        let g = format!("snapshot_{k:06}");
+        s.push_str(&format!("      <Grid Name=\"{g}\" GridType=\"Uniform\">\n        <Time Value=\"{t:.9e}\"/>\n"));
+        s.push_str(&format!("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{n}\" NodesPerElement=\"1\"/>\n"));
+        s.push_str(&format!(
+            "        <Geometry GeometryType=\"XY\">\n          <DataItem Dimensions=\"{n} 2\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">particles.h5:/{g}/position</DataItem>\n        </Geometry>\n"
+        ));
+        for (name, ty, comps, nt) in [
+            ("velocity", "Vector", 2, "Float"),
+            ("velocity_smoothed", "Vector", 2, "Float"),
+            ("density", "Scalar", 1, "Float"),
+            ("pressure", "Scalar", 1, "Float"),
+            ("density_smoothed", "Scalar", 1, "Float"),
+            ("pressure_smoothed", "Scalar", 1, "Float"),
+            ("mass", "Scalar", 1, "Float"),
+            ("kind", "Scalar", 1, "Int"),
+            ("flag", "Scalar", 1, "Int"),
+        ] {
+            let dims = if comps == 1 { format!("{n}") } else { format!("{n} {comps}") };
+            let prec = if nt == "Int" { 4 } else { 8 };
+            s.push_str(&format!(
+                "        <Attribute Name=\"{name}\" AttributeType=\"{ty}\" Center=\"Node\">\n          <DataItem Dimensions=\"{dims}\" NumberType=\"{nt}\" Precision=\"{prec}\" Format=\"HDF\">particles.h5:/{g}/{name}</DataItem>\n        </Attribute>\n"
+            ));
+        }
+        s.push_str("      </Grid>\n");
+    }
+    s.push_str("    </Grid>\n  </Domain>\n</Xdmf>\n");
+    s
+}

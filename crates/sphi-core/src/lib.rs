@@ -1,17 +1,35 @@
 //! sphi-core: SPH-i, the de-filtered smoothed particle hydrodynamics of the thesis
-//! (shared/thesis.txt). This crate is the library: filters and kernels (ch. 3, app. B),
-//! spectral analysis (3.7), and — in later modules — particles, neighbour search, the
-//! FIT/DIT operators and the SPH-i equations. No I/O.
+//! (shared/thesis.txt). The library, no I/O:
+//! * filters (ch. 3, app. B): `kernel` (one file per kernel), `filter`, `spectrum`, `table`,
+//!   exact derivatives in `jet` and `laurent`;
+//! * the solver: `case` → `setup` → [`world::World`], whose time loop runs
+//!   {`neighbours` → `boundary` → `fit` → `dit` → integrate}, with `params`, `particles`,
+//!   `kernel_table`, `motion` and `diagnostics`;
+//! * verification helpers: `lattice`, `stability`.
 #![forbid(unsafe_code)]
 
+pub mod boundary;
+pub mod case;
+pub mod diagnostics;
+pub mod dit;
 pub mod filter;
+pub mod fit;
 pub mod jet;
 pub mod kernel;
+pub mod kernel_table;
 pub mod laurent;
+pub mod lattice;
+pub mod motion;
+pub mod neighbours;
+pub mod params;
+pub mod particles;
 pub mod quadrature;
+pub mod setup;
 pub mod special;
+pub mod stability;
 pub mod spectrum;
 pub mod table;
+pub mod world;
 
 pub use filter::{ConvolutionFilter, Deconvolution, DeconvolutionFilter, FilterError, OperatorSeries};
 pub use kernel::{Kernel, KernelError, KernelSpec};

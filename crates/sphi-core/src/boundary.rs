@@ -1,0 +1,89 @@
+//! Solid boundaries (ch. 6): boundary particles carry pressure into the fluid's sums and
+//! exert a repulsive force.
+//!
+//! The published spring coefficients cannot hold a water column by force alone (k^s =
+//! 0.06065 N/m against the weight of a 0.3 m column, docs/THEORY.md), so the pressure that
+//! supports the fluid comes from the boundary particles taking part in every FIT/DIT sum
+//! with a pressure extrapolated from the fluid (Adami, Hu & Adams 2012):
+//!   p_w = (Σ_f p_f w_wf + (g − a_w)·Σ_f ρ_f (r_w − r_f) w_wf) / Σ_f w_wf,
+//! ρ_w from the inverse equation of state, and the no-slip ghost velocity
+//! 2u_w − Σ_f u_f w_wf / Σ_f w_wf for the velocity gradient. The damped force (6.11) (or
+//! (6.1), (6.2)) only prevents penetration.
+
+use crate::params::{WallForce, WallParams, WallPressure};
+use crate::particles::Vector;
+use crate::world::World;
+use rayon::prelude::*;
+
+pub fn update_wall_state<const D: usize>(world: &mut World<D>) {
+    let h = world.params.h;
+    let inv_hd = 1.0 / h.powi(D as i32);
+    let prm = &world.params;
+    let table = &world.table;
+    let per = &world.periodic;
+    let nl = &world.neighbours;
+    let pt = &mut world.particles;
+    let (pos, vel, kind) = (&pt.pos, &pt.vel, &pt.kind);
+    let (rho_in, p_in) = (pt.rho.clone(), pt.p.clone());
+    pt.rho
+        .par_iter_mut()
+        .zip(pt.p.par_iter_mut())
+        .zip(pt.rho_s.par_iter_mut().zip(pt.p_s.par_iter_mut()))
+        .zip(pt.vel_s.par_iter_mut())
+        .enumerate()
+        .for_each(|(i, (((rho, p), (rho_s, p_s)), vel_s))| {
+            if !kind[i].is_boundary() {
+                return;
+            }
+            let mut sw = 0.0;
+            let mut sp = 0.0;
+            let mut sr = Vector::<D>::zeros();
+            let mut su = Vector::<D>::zeros();
+            for &j in nl.of(i) {
+                let j = j as usize;
+                if !kind[j].is_fluid() {
+                    continue;
+                }
+                let dx = per.displacement(&pos[i], &pos[j]);
+                let w = table.eval(dx.norm() / h).w * inv_hd;
+                sw += w;
+                sp += p_in[j] * w;
+                sr += dx * (rho_in[j] * w);
+                su += vel[j] * w;
+            }
+            let (pw, ghost) = if sw > 0.0 && prm.wall.pressure == WallPressure::Extrapolated {
+                // fixed walls: a_w = 0 (moving walls' acceleration is neglected here). Not
+                // below zero: boundary particles above the free surface would otherwise get
+                // the negative hydrostatic correction and pull fluid up the wall.
+                (((sp + prm.gravity.dot(&sr)) / sw).max(0.0), vel[i] * 2.0 - su / sw)
+            } else {
+                (0.0, vel[i])
+            };
+            *p = pw;
+            *rho = if prm.wall.pressure == WallPressure::Extrapolated { prm.density_of(pw) } else { prm.rho0 };
+            *p_s = *p;
+            *rho_s = *rho;
+            *vel_s = ghost;
+        });
+}
+
+/// Force on fluid particle i from boundary particle j at displacement dx = r_i − r_j,
+/// relative velocity du = u_i − u_j; masses for (6.2); `w_rel` = w(q)/w(0).
+#[inline]
+pub fn wall_force<const D: usize>(wall: &WallParams, dx: &Vector<D>, r: f64, du: &Vector<D>, mi: f64, mj: f64, w_rel: f64) -> Vector<D> {
+    if r >= wall.r0 || r <= 0.0 {
+        return Vector::<D>::zeros();
+    }
+    match wall.force {
+        // (6.11): −k^s (r − r0) r̂ − k^d (u_ij·r_ij)/r² r_ij
+        WallForce::Damped => dx * (-wall.ks * (r - wall.r0) / r) - dx * (wall.kd * du.dot(dx) / (r * r)),
+        // (6.1), a force per unit mass in Monaghan's form: scale by m_i
+        WallForce::LennardJones => {
+            let s = wall.r0 / r;
+            dx * (mi * wall.strength * (s.powi(12) - s.powi(4)) / (r * r))
+        }
+        // (6.2) with β = 1 (boundary spacing = fluid spacing), force per unit mass
+        WallForce::MonaghanKajtar => dx * (mi * wall.strength / (r * r) * w_rel * 2.0 * mi / (mi + mj)),
+        WallForce::None => Vector::<D>::zeros(),
+    }
+}

@@ -1,0 +1,643 @@
+//! Case files (TOML): what a user writes to describe a run. Parsing and validation only
+//! (no I/O); docs/CASES.md documents every key. Unknown keys and invalid values are errors
+//! that name the key; `--set key=value` overrides are applied to the TOML tree first.
+
+use serde::{Deserialize, Serialize};
+
+/// A validation error: the dotted key and what is wrong with it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CaseError {
+    #[error("{0}")]
+    Parse(String),
+    #[error("`{key}`: {msg}")]
+    Invalid { key: String, msg: String },
+    #[error("override `{0}`: expected key=value with a dotted key")]
+    BadOverride(String),
+}
+
+fn invalid(key: impl Into<String>, msg: impl Into<String>) -> CaseError {
+    CaseError::Invalid { key: key.into(), msg: msg.into() }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// run name (default: the file name)
+    #[serde(default)]
+    pub name: Option<String>,
+    /// space dimensions (2)
+    #[serde(default = "two")]
+    pub dim: usize,
+    pub domain: Domain,
+    pub particles: ParticleSpec,
+    #[serde(default)]
+    pub fluid: Vec<FluidBlock>,
+    #[serde(default)]
+    pub wall: Vec<Wall>,
+    #[serde(default)]
+    pub physics: Physics,
+    #[serde(default)]
+    pub sph: Sph,
+    #[serde(default)]
+    pub pressure: Pressure,
+    #[serde(default)]
+    pub viscosity: Viscosity,
+    #[serde(default)]
+    pub boundary: Boundary,
+    pub time: Time,
+    #[serde(default)]
+    pub probe: Vec<Probe>,
+    #[serde(default)]
+    pub output: Output,
+}
+
+fn two() -> usize {
+    2
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Domain {
+    /// lower-left corner (m); particles leaving the box are reported
+    pub min: [f64; 2],
+    pub max: [f64; 2],
+    #[serde(default)]
+    pub periodic: [bool; 2],
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParticleSpec {
+    /// initial particle spacing Δx (m)
+    pub spacing: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum InitialPressure {
+    /// p = 0, ρ = ρ0 (8.1: "pressure and velocity initially set to zero")
+    Zero,
+    /// p = ρ0 g (surface − y) below the block's top, ρ from the equation of state
+    #[default]
+    Hydrostatic,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidBlock {
+    pub min: [f64; 2],
+    pub max: [f64; 2],
+    #[serde(default)]
+    pub velocity: [f64; 2],
+    #[serde(default)]
+    pub flag: i32,
+    #[serde(default)]
+    pub initial_pressure: InitialPressure,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Side {
+    Left,
+    #[default]
+    Right,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Wall {
+    /// polyline vertices (m), at least two
+    pub points: Vec<[f64; 2]>,
+    /// which side of the direction of travel is solid (default right: a tank drawn
+    /// counter-clockwise … down the left wall, along the bottom, up the right wall)
+    #[serde(default)]
+    pub solid: Side,
+    /// layers of boundary particles (default: enough to cover the kernel support)
+    #[serde(default)]
+    pub layers: Option<usize>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Physics {
+    #[serde(default = "d_rho0")]
+    pub rho0: f64,
+    /// kinematic viscosity ν (m²/s)
+    #[serde(default = "d_nu")]
+    pub nu: f64,
+    /// diffusivity α of the pressure equation (5.30) (m²/s)
+    #[serde(default)]
+    pub alpha: f64,
+    /// dK_S/dP (2.33), also the Tait exponent (2.35)
+    #[serde(default = "d_gamma")]
+    pub gamma: f64,
+    /// C_P/C_V in (2.32)/(5.30)
+    #[serde(default = "one")]
+    pub heat_capacity_ratio: f64,
+    #[serde(default = "d_gravity")]
+    pub gravity: [f64; 2],
+    /// sound speed c (m/s); or give `mach` and `u_ref` (2.40): c = u_ref / mach
+    #[serde(default)]
+    pub c: Option<f64>,
+    #[serde(default)]
+    pub mach: Option<f64>,
+    #[serde(default)]
+    pub u_ref: Option<f64>,
+}
+
+impl Default for Physics {
+    fn default() -> Self {
+        Physics {
+            rho0: d_rho0(),
+            nu: d_nu(),
+            alpha: 0.0,
+            gamma: d_gamma(),
+            heat_capacity_ratio: 1.0,
+            gravity: d_gravity(),
+            c: None,
+            mach: None,
+            u_ref: None,
+        }
+    }
+}
+
+fn d_rho0() -> f64 {
+    1000.0
+}
+fn d_nu() -> f64 {
+    1e-6
+}
+fn d_gamma() -> f64 {
+    7.0
+}
+fn one() -> f64 {
+    1.0
+}
+fn d_gravity() -> [f64; 2] {
+    [0.0, -9.81]
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sph {
+    /// convolution filter: gaussian, rational, polynomial, wendland-c2/c4/c6, cubic-spline, quintic-spline
+    #[serde(default = "d_kernel")]
+    pub kernel: String,
+    /// exponent of the rational kernel
+    #[serde(default)]
+    pub p: Option<u32>,
+    /// cut-off of the gaussian kernel (units of h)
+    #[serde(default)]
+    pub cutoff: Option<f64>,
+    /// deconvolution order n (0 = standard SPH)
+    #[serde(default)]
+    pub order: usize,
+    /// exact (3.78) or gaussian-series (B.10)
+    #[serde(default = "d_deconv")]
+    pub deconvolution: crate::filter::Deconvolution,
+    /// mean neighbour count N_n: h = √(N_n/4π) Δx (3.88)
+    #[serde(default)]
+    pub neighbours: Option<f64>,
+    /// or the smoothing length h (m) directly
+    #[serde(default)]
+    pub h: Option<f64>,
+    #[serde(default)]
+    pub neighbour_search: crate::neighbours::Backend,
+    /// particle velocity: defiltered (5.32) or smoothed
+    #[serde(default = "d_motion")]
+    pub motion: crate::params::Motion,
+    /// particles with kernel completeness Σ w dΩ below this use φ_0 = w (0 = never)
+    #[serde(default)]
+    pub surface_fallback: f64,
+}
+
+impl Default for Sph {
+    fn default() -> Self {
+        Sph {
+            kernel: d_kernel(),
+            p: None,
+            cutoff: None,
+            order: 0,
+            deconvolution: d_deconv(),
+            neighbours: None,
+            h: None,
+            neighbour_search: Default::default(),
+            motion: d_motion(),
+            surface_fallback: 0.0,
+        }
+    }
+}
+
+fn d_kernel() -> String {
+    "wendland-c2".into()
+}
+fn d_deconv() -> crate::filter::Deconvolution {
+    crate::filter::Deconvolution::Exact
+}
+fn d_motion() -> crate::params::Motion {
+    crate::params::Motion::Defiltered
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pressure {
+    /// equation (5.30), tait (2.35) or linear (2.36)
+    #[serde(default = "d_pmodel")]
+    pub model: crate::params::PressureModel,
+    /// the L terms of (5.30)
+    #[serde(default = "yes")]
+    pub diffusion: bool,
+    /// use max(p, 0) in the pressure-gradient sum (no tension)
+    #[serde(default)]
+    pub clamp_tension: bool,
+}
+
+impl Default for Pressure {
+    fn default() -> Self {
+        Pressure { model: d_pmodel(), diffusion: true, clamp_tension: false }
+    }
+}
+
+fn d_pmodel() -> crate::params::PressureModel {
+    crate::params::PressureModel::Equation
+}
+fn yes() -> bool {
+    true
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Viscosity {
+    /// Monaghan's artificial viscosity α_Π (0 = off)
+    #[serde(default)]
+    pub artificial: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Boundary {
+    /// damped (6.11), lennard-jones (6.1), monaghan-kajtar (6.2) or none
+    #[serde(default = "d_force")]
+    pub force: crate::params::WallForce,
+    /// k^s (N/m)
+    #[serde(default)]
+    pub ks: f64,
+    /// k^d (N s/m); default m_B ν/Δr_B² (6.14)
+    #[serde(default)]
+    pub kd: Option<f64>,
+    /// cut-off r0 (m); default 0.5 Δx
+    #[serde(default)]
+    pub r0: Option<f64>,
+    /// D of (6.1) or K of (6.2)
+    #[serde(default)]
+    pub strength: f64,
+    /// extrapolated (boundary particles carry the fluid's pressure) or none
+    #[serde(default = "d_wallp")]
+    pub pressure: crate::params::WallPressure,
+}
+
+impl Default for Boundary {
+    fn default() -> Self {
+        Boundary { force: d_force(), ks: 0.0, kd: None, r0: None, strength: 0.0, pressure: d_wallp() }
+    }
+}
+
+fn d_force() -> crate::params::WallForce {
+    crate::params::WallForce::Damped
+}
+fn d_wallp() -> crate::params::WallPressure {
+    crate::params::WallPressure::Extrapolated
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Time {
+    /// simulated end time (s)
+    pub end: f64,
+    /// fixed Δt (s); default adaptive
+    #[serde(default)]
+    pub dt: Option<f64>,
+    #[serde(default = "d_cfl")]
+    pub cfl: f64,
+    #[serde(default = "d_visc")]
+    pub viscous: f64,
+    #[serde(default = "d_quarter")]
+    pub thermal: f64,
+    #[serde(default = "d_quarter")]
+    pub force: f64,
+    /// Δt floor: below it the run stops (s)
+    #[serde(default = "d_dtmin")]
+    pub min_dt: f64,
+}
+
+fn d_cfl() -> f64 {
+    0.1
+}
+fn d_visc() -> f64 {
+    0.125
+}
+fn d_quarter() -> f64 {
+    0.25
+}
+fn d_dtmin() -> f64 {
+    1e-9
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ProbeKind {
+    /// pressure at a point
+    Point,
+    /// pressure averaged over a wall segment
+    Wall,
+    /// free-surface elevation at x
+    Gauge,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Probe {
+    pub name: String,
+    pub kind: ProbeKind,
+    /// point probe position (m)
+    #[serde(default)]
+    pub at: Option<[f64; 2]>,
+    /// wall probe segment (m)
+    #[serde(default)]
+    pub from: Option<[f64; 2]>,
+    #[serde(default)]
+    pub to: Option<[f64; 2]>,
+    /// gauge abscissa (m)
+    #[serde(default)]
+    pub x: Option<f64>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// run directory (default runs/<name>)
+    #[serde(default)]
+    pub dir: Option<String>,
+    /// snapshot interval (s); default end/50
+    #[serde(default)]
+    pub snapshot_every: Option<f64>,
+    /// probe and energy sampling interval (s); default end/1000
+    #[serde(default)]
+    pub probe_every: Option<f64>,
+}
+
+impl Case {
+    /// Parse TOML text with `key=value` overrides applied, and validate.
+    pub fn from_toml_str(text: &str, overrides: &[String]) -> Result<Case, CaseError> {
+        let mut value: toml::Table = text.parse::<toml::Table>().map_err(|e| CaseError::Parse(one_line(&e.to_string())))?;
+        for o in overrides {
+            apply_override(&mut value, o)?;
+        }
+        let case: Case = toml::Value::Table(value).try_into().map_err(|e: toml::de::Error| CaseError::Parse(one_line(&e.to_string())))?;
+        case.validate()?;
+        Ok(case)
+    }
+
+    /// The case as TOML text.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).unwrap_or_default()
+    }
+
+    /// Check every value; errors name the key.
+    pub fn validate(&self) -> Result<(), CaseError> {
+        let finite = |key: &str, v: f64| if v.is_finite() { Ok(()) } else { Err(invalid(key, format!("must be a finite number, got {v}"))) };
+        let positive = |key: &str, v: f64| {
+            finite(key, v)?;
+            if v > 0.0 {
+                Ok(())
+            } else {
+                Err(invalid(key, format!("must be positive, got {v}")))
+            }
+        };
+        let nonneg = |key: &str, v: f64| {
+            finite(key, v)?;
+            if v >= 0.0 {
+                Ok(())
+            } else {
+                Err(invalid(key, format!("must be ≥ 0, got {v}")))
+            }
+        };
+        if self.dim != 2 {
+            return Err(invalid("dim", format!("only 2 is supported, got {}", self.dim)));
+        }
+        let d = &self.domain;
+        for k in 0..2 {
+            finite("domain.min", d.min[k])?;
+            finite("domain.max", d.max[k])?;
+            if d.max[k] <= d.min[k] {
+                return Err(invalid("domain.max", format!("must exceed domain.min on every axis ({:?} vs {:?})", d.max, d.min)));
+            }
+        }
+        positive("particles.spacing", self.particles.spacing)?;
+        let dx = self.particles.spacing;
+        let span = (d.max[0] - d.min[0]).max(d.max[1] - d.min[1]);
+        if span / dx > 1e5 {
+            return Err(invalid("particles.spacing", format!("{dx} gives more than 1e5 particles along the domain")));
+        }
+        if self.fluid.is_empty() {
+            return Err(invalid("fluid", "at least one [[fluid]] block is needed"));
+        }
+        for (b, f) in self.fluid.iter().enumerate() {
+            let key = format!("fluid[{b}]");
+            for k in 0..2 {
+                finite(&format!("{key}.min"), f.min[k])?;
+                finite(&format!("{key}.max"), f.max[k])?;
+                finite(&format!("{key}.velocity"), f.velocity[k])?;
+                if f.max[k] <= f.min[k] {
+                    return Err(invalid(format!("{key}.max"), "must exceed min on every axis (empty block)"));
+                }
+                if f.min[k] < d.min[k] - 1e-12 || f.max[k] > d.max[k] + 1e-12 {
+                    return Err(invalid(key.clone(), format!("block {:?}–{:?} lies outside the domain {:?}–{:?}", f.min, f.max, d.min, d.max)));
+                }
+            }
+            if (f.max[0] - f.min[0]) < dx || (f.max[1] - f.min[1]) < dx {
+                return Err(invalid(key, format!("block is thinner than one particle spacing ({dx})")));
+            }
+        }
+        for (w, wall) in self.wall.iter().enumerate() {
+            let key = format!("wall[{w}].points");
+            if wall.points.len() < 2 {
+                return Err(invalid(key, "a wall needs at least two points"));
+            }
+            for p in &wall.points {
+                finite(&key, p[0])?;
+                finite(&key, p[1])?;
+            }
+            for s in wall.points.windows(2) {
+                if (s[0][0] - s[1][0]).hypot(s[0][1] - s[1][1]) < 1e-12 {
+                    return Err(invalid(key, "repeated point (zero-length segment)"));
+                }
+            }
+            if let Some(l) = wall.layers {
+                if l == 0 || l > 50 {
+                    return Err(invalid(format!("wall[{w}].layers"), format!("must be in 1..=50, got {l}")));
+                }
+            }
+        }
+        let ph = &self.physics;
+        positive("physics.rho0", ph.rho0)?;
+        nonneg("physics.nu", ph.nu)?;
+        nonneg("physics.alpha", ph.alpha)?;
+        nonneg("physics.gamma", ph.gamma)?;
+        positive("physics.heat_capacity_ratio", ph.heat_capacity_ratio)?;
+        finite("physics.gravity", ph.gravity[0])?;
+        finite("physics.gravity", ph.gravity[1])?;
+        match (ph.c, ph.mach, ph.u_ref) {
+            (Some(c), None, None) => positive("physics.c", c)?,
+            (None, Some(m), Some(u)) => {
+                positive("physics.mach", m)?;
+                positive("physics.u_ref", u)?;
+            }
+            (None, _, _) => return Err(invalid("physics.c", "give the sound speed c, or both mach and u_ref (2.40)")),
+            (Some(_), _, _) => return Err(invalid("physics.c", "give c or mach/u_ref, not both")),
+        }
+        let s = &self.sph;
+        crate::kernel::KernelSpec::from_name(&s.kernel, s.p, s.cutoff).map_err(|e| invalid("sph.kernel", e.to_string()))?;
+        match (s.neighbours, s.h) {
+            (Some(n), None) => {
+                positive("sph.neighbours", n)?;
+                if !(4.0..=400.0).contains(&n) {
+                    return Err(invalid("sph.neighbours", format!("must be in 4..=400, got {n}")));
+                }
+            }
+            (None, Some(h)) => {
+                positive("sph.h", h)?;
+                if h < 0.5 * dx || h > 20.0 * dx {
+                    return Err(invalid("sph.h", format!("{h} is outside 0.5–20 particle spacings")));
+                }
+            }
+            (None, None) => {}
+            (Some(_), Some(_)) => return Err(invalid("sph.h", "give sph.neighbours or sph.h, not both")),
+        }
+        if s.order > 7 {
+            return Err(invalid("sph.order", format!("must be at most 7, got {}", s.order)));
+        }
+        nonneg("sph.surface_fallback", s.surface_fallback)?;
+        if s.surface_fallback > 1.0 {
+            return Err(invalid("sph.surface_fallback", format!("must be in [0, 1], got {}", s.surface_fallback)));
+        }
+        nonneg("viscosity.artificial", self.viscosity.artificial)?;
+        let b = &self.boundary;
+        nonneg("boundary.ks", b.ks)?;
+        if let Some(kd) = b.kd {
+            nonneg("boundary.kd", kd)?;
+        }
+        if let Some(r0) = b.r0 {
+            positive("boundary.r0", r0)?;
+        }
+        nonneg("boundary.strength", b.strength)?;
+        let t = &self.time;
+        positive("time.end", t.end)?;
+        if let Some(dt) = t.dt {
+            positive("time.dt", dt)?;
+            if dt > t.end {
+                return Err(invalid("time.dt", format!("{dt} exceeds time.end ({})", t.end)));
+            }
+            if t.end / dt > 1e9 {
+                return Err(invalid("time.dt", format!("{dt} needs more than 1e9 steps")));
+            }
+        }
+        for (k, v) in [("time.cfl", t.cfl), ("time.viscous", t.viscous), ("time.thermal", t.thermal), ("time.force", t.force)] {
+            positive(k, v)?;
+            if v > 2.0 {
+                return Err(invalid(k, format!("coefficient {v} is above 2; explicit schemes need < 1")));
+            }
+        }
+        positive("time.min_dt", t.min_dt)?;
+        for (k, p) in self.probe.iter().enumerate() {
+            let key = format!("probe[{k}]");
+            let inside = |x: [f64; 2]| x[0] >= d.min[0] && x[0] <= d.max[0] && x[1] >= d.min[1] && x[1] <= d.max[1];
+            match p.kind {
+                ProbeKind::Point => {
+                    let a = p.at.ok_or_else(|| invalid(format!("{key}.at"), "a point probe needs `at`"))?;
+                    if !inside(a) {
+                        return Err(invalid(format!("{key}.at"), format!("{a:?} is outside the domain")));
+                    }
+                }
+                ProbeKind::Wall => {
+                    let f = p.from.ok_or_else(|| invalid(format!("{key}.from"), "a wall probe needs `from` and `to`"))?;
+                    let t = p.to.ok_or_else(|| invalid(format!("{key}.to"), "a wall probe needs `from` and `to`"))?;
+                    if !inside(f) || !inside(t) {
+                        return Err(invalid(key, "segment outside the domain"));
+                    }
+                }
+                ProbeKind::Gauge => {
+                    let x = p.x.ok_or_else(|| invalid(format!("{key}.x"), "a gauge needs `x`"))?;
+                    if !(x >= d.min[0] && x <= d.max[0]) {
+                        return Err(invalid(format!("{key}.x"), format!("{x} is outside the domain")));
+                    }
+                }
+            }
+            if self.probe[..k].iter().any(|q| q.name == p.name) {
+                return Err(invalid(format!("{key}.name"), format!("duplicate probe name `{}`", p.name)));
+            }
+        }
+        let o = &self.output;
+        if let Some(v) = o.snapshot_every {
+            positive("output.snapshot_every", v)?;
+        }
+        if let Some(v) = o.probe_every {
+            positive("output.probe_every", v)?;
+        }
+        Ok(())
+    }
+
+    /// The sound speed c (given, or u_ref/mach by (2.40)).
+    pub fn sound_speed(&self) -> f64 {
+        self.physics.c.unwrap_or_else(|| self.physics.u_ref.unwrap_or(1.0) / self.physics.mach.unwrap_or(1.0))
+    }
+}
+
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// Apply `a.b.c=value` to the TOML tree; the value is parsed as TOML (number, bool,
+/// array, quoted string) and taken as a bare string otherwise. Array elements are
+/// addressed as `probe.0.at`.
+pub fn apply_override(root: &mut toml::Table, o: &str) -> Result<(), CaseError> {
+    let (key, raw) = o.split_once('=').ok_or_else(|| CaseError::BadOverride(o.to_string()))?;
+    let key = key.trim();
+    if key.is_empty() || key.split('.').any(|p| p.is_empty()) {
+        return Err(CaseError::BadOverride(o.to_string()));
+    }
+    let raw = raw.trim();
+    let value = format!("v = {raw}")
+        .parse::<toml::Table>()
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+    let parts: Vec<&str> = key.split('.').collect();
+    let mut cur = root;
+    for (k, part) in parts.iter().enumerate() {
+        let last = k == parts.len() - 1;
+        if last {
+            cur.insert(part.to_string(), value);
+            return Ok(());
+        }
+        let entry = cur.entry(part.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        // arrays of tables: the next part is an index
+        if let toml::Value::Array(arr) = entry {
+            let idx: usize = parts[k + 1].parse().map_err(|_| CaseError::BadOverride(o.to_string()))?;
+            let len = arr.len();
+            let item = arr.get_mut(idx).ok_or_else(|| invalid(key, format!("index {idx} out of range ({len} entries)")))?;
+            if k + 1 == parts.len() - 1 {
+                *item = value;
+                return Ok(());
+            }
+            let toml::Value::Table(t) = item else { return Err(CaseError::BadOverride(o.to_string())) };
+            // skip the index part
+            return apply_override(t, &format!("{}={raw}", parts[k + 2..].join(".")));
+        }
+        match entry {
+            toml::Value::Table(t) => cur = t,
+            _ => return Err(invalid(key, format!("`{part}` is not a table"))),
+        }
+    }
+    Ok(())
+}

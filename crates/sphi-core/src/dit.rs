@@ -1,0 +1,168 @@
+//! The de-filtering integral transforms (5.20)–(5.23) as particle sums with dΩ_j = m_j/ρ_j,
+//! ∇φ_ij = ∇_i φ_h(r_i − r_j), and the SPH-i equations [4]–[6] (5.29)–(5.31).
+
+use crate::boundary::wall_force;
+use crate::params::PressureModel;
+use crate::particles::Vector;
+use crate::world::{Matrix, World};
+use crate::kernel_table::{KernelTable, KernelValues};
+use crate::neighbours::Periodicity;
+use crate::particles::Particles;
+use rayon::prelude::*;
+
+/// One interacting pair (i, j): r_ij = r_i − r_j, kernel values, ∇_i φ_ij (or ∇_i w_ij for
+/// particles using the φ_0 fallback) and dΩ_j = m_j/ρ_j.
+struct Pair<const D: usize> {
+    dx: Vector<D>,
+    r: f64,
+    kv: KernelValues,
+    gphi: Vector<D>,
+    vol: f64,
+}
+
+/// What every pair evaluation needs.
+struct Ctx<'a, const D: usize> {
+    pt: &'a Particles<D>,
+    per: &'a Periodicity<D>,
+    table: &'a KernelTable,
+    h: f64,
+    inv_hd1: f64,
+}
+
+impl<const D: usize> Ctx<'_, D> {
+    #[inline]
+    fn pair(&self, i: usize, j: usize, plain: bool) -> Pair<D> {
+        let dx = self.per.displacement(&self.pt.pos[i], &self.pt.pos[j]);
+        let r = dx.norm();
+        let kv = self.table.eval(r / self.h);
+        let d = if plain { kv.dw } else { kv.dphi };
+        Pair { dx, r, kv, gphi: dx * (d * self.inv_hd1 / r), vol: self.pt.mass[j] / self.pt.rho[j] }
+    }
+}
+
+/// Pass A: D(u|φ) (5.21), ∇u, σ (2.10), the continuity equation (5.29) and the pressure
+/// equation (5.30) with L(κ,p|φ) and L(1/ρ,ρ|φ) (5.23).
+pub fn continuity_and_pressure<const D: usize>(world: &mut World<D>) {
+    let prm = &world.params;
+    let nl = &world.neighbours;
+    let pt = &world.particles;
+    let ctx = Ctx { pt, per: &world.periodic, table: &world.table, h: prm.h, inv_hd1: 1.0 / prm.h.powi(D as i32 + 1) };
+    let diffusion = prm.pressure == PressureModel::Equation && prm.pressure_diffusion && prm.alpha > 0.0;
+    let r = &mut world.rates;
+    r.drho
+        .par_iter_mut()
+        .zip(r.dp.par_iter_mut())
+        .zip(r.div_u.par_iter_mut().zip(r.grad_u.par_iter_mut()))
+        .zip(r.sigma.par_iter_mut())
+        .enumerate()
+        .for_each(|(i, (((drho, dp), (div, grad)), sigma))| {
+            if !pt.kind[i].is_fluid() {
+                *drho = 0.0;
+                *dp = 0.0;
+                *div = 0.0;
+                *grad = Matrix::<D>::zeros();
+                *sigma = Matrix::<D>::zeros();
+                return;
+            }
+            let (rho_i, p_i, rs_i, ps_i) = (pt.rho[i], pt.p[i], pt.rho_s[i], pt.p_s[i]);
+            let kap_i = 1.0 / prm.bulk_modulus(p_i);
+            let plain = pt.completeness[i] < prm.surface_fallback;
+            let kaps_i = 1.0 / prm.bulk_modulus(ps_i);
+            let mut s_div = 0.0;
+            let mut s_grad = Matrix::<D>::zeros();
+            let mut l_kp = 0.0;
+            let mut l_rho = 0.0;
+            for &j in nl.of(i) {
+                let j = j as usize;
+                let Pair { dx, r: rr, gphi, vol, .. } = ctx.pair(i, j, plain);
+                let boundary = pt.kind[j].is_boundary();
+                // (5.21): ũ_j of a wall is the wall's own velocity; ∇u uses the no-slip ghost
+                let u_div = if boundary { pt.vel[j] } else { pt.vel_s[j] };
+                let u_grad = pt.vel_s[j];
+                s_div += pt.rho_s[j] * (pt.vel[i] - u_div).dot(&gphi) * vol;
+                s_grad += (pt.vel[i] - u_grad) * gphi.transpose() * (pt.rho_s[j] * vol);
+                if diffusion {
+                    // (5.23) with ⟨κ⟩ ≈ κ(⟨p⟩) and ⟨1/ρ⟩ ≈ 1/⟨ρ⟩ (docs/THEORY.md)
+                    let f = dx.dot(&gphi) / (rr * rr) * vol;
+                    let kap_j = 1.0 / prm.bulk_modulus(pt.p[j]);
+                    let kaps_j = 1.0 / prm.bulk_modulus(pt.p_s[j]);
+                    l_kp += 0.5 * ((kaps_i + kaps_j) * (p_i - pt.p[j]) + (kap_i + kap_j) * (ps_i - pt.p_s[j])) * f;
+                    l_rho += 0.5
+                        * ((1.0 / rs_i + 1.0 / pt.rho_s[j]) * (rho_i - pt.rho[j])
+                            + (1.0 / rho_i + 1.0 / pt.rho[j]) * (rs_i - pt.rho_s[j]))
+                        * f;
+                }
+            }
+            *div = -s_div / rho_i;
+            *grad = -s_grad / rho_i;
+            *drho = -rho_i * *div; // (5.29)
+            *dp = if prm.pressure == PressureModel::Equation {
+                // (5.30): κ_s dp/dt = −D(u) + γ α L(κ_s, p) − α L(1/ρ, ρ)
+                let mut rhs = -*div;
+                if diffusion {
+                    rhs += prm.heat_ratio * prm.alpha * l_kp - prm.alpha * l_rho;
+                }
+                prm.bulk_modulus(p_i) * rhs
+            } else {
+                0.0
+            };
+            // (2.10): σ = μ(∇u + ∇uᵀ) − ⅔ μ (∇·u) 1
+            let mu = prm.nu * rho_i;
+            *sigma = (*grad + grad.transpose()) * mu - Matrix::<D>::identity() * (2.0 / 3.0 * mu * grad.trace());
+        });
+}
+
+/// Pass B: the momentum equation (5.31) without the stray G(σ|φ):
+/// ρ du/dt = −G(p|φ) + D(μ,σ|φ) + ρ g, plus the wall force and optional artificial viscosity.
+pub fn momentum<const D: usize>(world: &mut World<D>) {
+    let prm = &world.params;
+    let h = prm.h;
+    let inv_hd1 = 1.0 / h.powi(D as i32 + 1);
+    let w0 = world.table.eval(0.0).w;
+    let nl = &world.neighbours;
+    let pt = &world.particles;
+    let ctx = Ctx { pt, per: &world.periodic, table: &world.table, h, inv_hd1 };
+    let av = prm.artificial_viscosity;
+    let r = &mut world.rates;
+    let sigma = &r.sigma;
+    r.acc.par_iter_mut().zip(r.wall_force.par_iter_mut()).enumerate().for_each(|(i, (acc, fw))| {
+        if !pt.kind[i].is_fluid() {
+            *acc = Vector::<D>::zeros();
+            *fw = Vector::<D>::zeros();
+            return;
+        }
+        let (rho_i, p_i, rs_i) = (pt.rho[i], pt.p[i], pt.rho_s[i]);
+        let plain = pt.completeness[i] < prm.surface_fallback;
+        let mut g = Vector::<D>::zeros();
+        let mut ds = Vector::<D>::zeros();
+        let mut a_av = Vector::<D>::zeros();
+        let mut f_wall = Vector::<D>::zeros();
+        for &j in nl.of(i) {
+            let j = j as usize;
+            let Pair { dx, r: rr, kv, gphi, vol } = ctx.pair(i, j, plain);
+            let (rho_j, rs_j) = (pt.rho[j], pt.rho_s[j]);
+            // (5.20)
+            let (pi_g, pj_g) = if prm.clamp_tension { (p_i.max(0.0), pt.p[j].max(0.0)) } else { (p_i, pt.p[j]) };
+            g += gphi * ((pi_g / rho_i * rs_j + pj_g / rho_j * rs_i) * vol);
+            // (5.22); boundary particles carry no deviatoric stress
+            if pt.kind[j].is_fluid() {
+                ds += (sigma[i] * (rs_j / rho_i) + sigma[j] * (rs_i / rho_j)) * gphi * vol;
+            }
+            let du = pt.vel[i] - pt.vel[j];
+            if av > 0.0 {
+                let vr = du.dot(&dx);
+                if vr < 0.0 {
+                    // Monaghan (1992) with ∇w, which is monotone: always dissipative
+                    let mu = h * vr / (rr * rr + 0.01 * h * h);
+                    let pi = -av * prm.c * mu / (0.5 * (rho_i + rho_j));
+                    a_av -= dx * (kv.dw * inv_hd1 / rr) * (pt.mass[j] * pi);
+                }
+            }
+            if pt.kind[j].is_boundary() {
+                f_wall += wall_force(&prm.wall, &dx, rr, &du, pt.mass[i], pt.mass[j], kv.w / w0);
+            }
+        }
+        *fw = f_wall;
+        *acc = (ds - g) / rho_i + prm.gravity + a_av + f_wall / pt.mass[i];
+    });
+}

@@ -1,0 +1,56 @@
+//! The filtering integral transform, steps [1]–[3] of 5.2, in the difference forms
+//! (5.24), (5.26), (5.28) with dΩ_j = m_j/ρ_j:
+//!   ⟨ρ_h⟩_i = ρ_i − Σ_j (ρ_i − ρ_j) w_ij dΩ_j
+//!   ⟨p_h⟩_i = p_i − Σ_j (p_i − p_j) w_ij dΩ_j
+//!   ũ_i     = u_i − (1/⟨ρ_h⟩_i) Σ_j ρ_j (u_i − u_j) w_ij dΩ_j
+//! The difference forms make a truncated support (free surface) harmless: missing
+//! neighbours remove a correction instead of a share of the value. Boundary particles take
+//! part in the density and pressure sums with their extrapolated values and are left out
+//! of the velocity sum (the wall does not drag the smoothed velocity: free slip in the FIT).
+
+use crate::particles::Vector;
+use crate::world::World;
+use rayon::prelude::*;
+
+pub fn smooth<const D: usize>(world: &mut World<D>) {
+    let h = world.params.h;
+    let inv_hd = 1.0 / h.powi(D as i32);
+    let table = &world.table;
+    let per = &world.periodic;
+    let nl = &world.neighbours;
+    let p = &mut world.particles;
+    let w0 = table.eval(0.0).w * inv_hd;
+    let (pos, vel, rho, pr, mass, kind) = (&p.pos, &p.vel, &p.rho, &p.p, &p.mass, &p.kind);
+    p.rho_s
+        .par_iter_mut()
+        .zip(p.p_s.par_iter_mut())
+        .zip(p.vel_s.par_iter_mut().zip(p.completeness.par_iter_mut()))
+        .enumerate()
+        .for_each(|(i, ((rs, ps), (us, cs)))| {
+            if !kind[i].is_fluid() {
+                *cs = 1.0;
+                return;
+            }
+            let mut sum_w = w0 * mass[i] / rho[i];
+            let mut d_rho = 0.0;
+            let mut d_p = 0.0;
+            let mut d_u = Vector::<D>::zeros();
+            for &j in nl.of(i) {
+                let j = j as usize;
+                let dx = per.displacement(&pos[i], &pos[j]);
+                let r = dx.norm();
+                let w = table.eval(r / h).w * inv_hd;
+                let vol = mass[j] / rho[j];
+                sum_w += w * vol;
+                d_rho += (rho[i] - rho[j]) * w * vol;
+                d_p += (pr[i] - pr[j]) * w * vol;
+                if kind[j].is_fluid() {
+                    d_u += (vel[i] - vel[j]) * (mass[j] * w);
+                }
+            }
+            *cs = sum_w;
+            *rs = rho[i] - d_rho;
+            *ps = pr[i] - d_p;
+            *us = vel[i] - d_u / *rs;
+        });
+}

@@ -1,0 +1,142 @@
+//! Resolved run parameters: what the equations need, in SI units, after the case file's
+//! defaults and rules (h from N_n, c from the Mach rule, k^d from (6.14)) are applied.
+
+use crate::particles::Vector;
+use serde::{Deserialize, Serialize};
+
+/// How pressure is obtained.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PressureModel {
+    /// the de-filtered pressure equation (5.30), p evolved with ρ
+    Equation,
+    /// Tait / Monaghan (2.35): p = K0/γ ((ρ/ρ0)^γ − 1)
+    Tait,
+    /// linear (2.36): p = K0 (ρ/ρ0 − 1)
+    Linear,
+}
+
+/// What velocity moves the particles (5.32).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Motion {
+    /// dr/dt = u, the de-filtered velocity (5.32), as in the thesis
+    Defiltered,
+    /// dr/dt = ũ_h, the smoothed velocity (a stabiliser; standard SPH's choice, 5.3 (4))
+    Smoothed,
+    /// particles do not move (an Eulerian diagnostic for stability studies only: it removes
+    /// the particle-disorder feedback and leaves the operators' own spectrum)
+    Frozen,
+}
+
+/// Repulsive wall force between a fluid and a boundary particle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WallForce {
+    /// damped spring–dashpot (6.11)
+    Damped,
+    /// Lennard-Jones (6.1) with D = `strength`
+    LennardJones,
+    /// Monaghan–Kajtar (6.2) with K = `strength`
+    MonaghanKajtar,
+    None,
+}
+
+/// How boundary particles get the pressure they carry into the fluid's sums.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WallPressure {
+    /// extrapolated from the fluid with the hydrostatic correction (Adami, Hu & Adams 2012)
+    Extrapolated,
+    /// boundary particles carry ρ0 and p = 0 and only exert the repulsive force (ch. 6)
+    None,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallParams {
+    pub force: WallForce,
+    /// k^s (N/m) of (6.11)
+    pub ks: f64,
+    /// k^d (N s/m) of (6.11)
+    pub kd: f64,
+    /// cut-off r0 (m)
+    pub r0: f64,
+    /// D of (6.1) or K of (6.2)
+    pub strength: f64,
+    pub pressure: WallPressure,
+}
+
+/// Time-step rule: fixed, or the minimum of the criteria.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimeStep {
+    pub fixed: Option<f64>,
+    /// acoustic: Δt ≤ C Δx/(c + |u|max)
+    pub cfl: f64,
+    /// viscous: Δt ≤ C Δx²/ν
+    pub viscous: f64,
+    /// thermal (2.52): Δt ≤ C h²/(γ α)
+    pub thermal: f64,
+    /// force: Δt ≤ C √(Δx/|a|max)
+    pub force: f64,
+    /// below this the run stops (Δt collapse)
+    pub min: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params<const D: usize> {
+    /// initial particle spacing Δx
+    pub dx: f64,
+    /// smoothing length h
+    pub h: f64,
+    pub rho0: f64,
+    /// reference sound speed c0
+    pub c: f64,
+    /// K_{S,0} = ρ0 c² (2.33)
+    pub k0: f64,
+    /// dK_S/dP in K_S = K_{S,0} + γ_K P (2.33); also the Tait exponent
+    pub gamma_k: f64,
+    /// ratio of heat capacities γ = C_P/C_V in (2.32)/(5.30)
+    pub heat_ratio: f64,
+    /// diffusivity α in (5.30) (thermal diffusivity in the thesis, a numerical diffusion here)
+    pub alpha: f64,
+    /// kinematic viscosity ν
+    pub nu: f64,
+    pub gravity: Vector<D>,
+    pub pressure: PressureModel,
+    /// include the L terms of (5.30)
+    pub pressure_diffusion: bool,
+    /// use max(p, 0) in the pressure-gradient sum G(p|φ) (no tension: a free-surface
+    /// stabiliser against the tensile instability; the pressure field itself is unchanged)
+    pub clamp_tension: bool,
+    /// Monaghan's artificial viscosity α_Π (0 = off)
+    pub artificial_viscosity: f64,
+    pub motion: Motion,
+    /// particles whose kernel completeness is below this use φ_0 = w instead of φ_n
+    /// (0 = never): the deconvolution assumes a full support (the surface term of (5.15))
+    pub surface_fallback: f64,
+    pub wall: WallParams,
+    pub dt: TimeStep,
+}
+
+impl<const D: usize> Params<D> {
+    /// Pressure from density for the EOS models.
+    pub fn eos(&self, rho: f64) -> f64 {
+        match self.pressure {
+            PressureModel::Tait => self.k0 / self.gamma_k * ((rho / self.rho0).powf(self.gamma_k) - 1.0),
+            PressureModel::Linear | PressureModel::Equation => self.k0 * (rho / self.rho0 - 1.0),
+        }
+    }
+
+    /// Density from pressure (inverse EOS), used for boundary particles.
+    pub fn density_of(&self, p: f64) -> f64 {
+        match self.pressure {
+            PressureModel::Tait => self.rho0 * (1.0 + self.gamma_k * p / self.k0).max(1e-6).powf(1.0 / self.gamma_k),
+            PressureModel::Linear | PressureModel::Equation => self.rho0 * (1.0 + p / self.k0),
+        }
+    }
+
+    /// Adiabatic incompressibility modulus K_S(p) = K_{S,0} + γ_K p (2.33).
+    pub fn bulk_modulus(&self, p: f64) -> f64 {
+        (self.k0 + self.gamma_k * p).max(1e-3 * self.k0)
+    }
+}

@@ -1,0 +1,105 @@
+//! Particle storage, structure of arrays (one Vec per field).
+//!
+//! The de-filtered fields {ρ, p, u} are the evolved state of SPH-i (ch. 5); the smoothed
+//! fields {⟨ρ_h⟩, ⟨p_h⟩, ũ_h} are recomputed from them by the FIT (5.24)–(5.28) whenever the
+//! right-hand side is evaluated. For n = 0 both coincide in spirit with standard SPH.
+
+use nalgebra::SVector;
+
+/// A D-dimensional vector.
+pub type Vector<const D: usize> = SVector<f64, D>;
+
+/// What a particle is (Fig 8.22).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+#[repr(u8)]
+pub enum Kind {
+    Fluid = 0,
+    FixedBoundary = 1,
+    MovingBoundary = 2,
+    Ghost = 3,
+    Solid = 4,
+}
+
+impl Kind {
+    pub fn is_fluid(self) -> bool {
+        self == Kind::Fluid
+    }
+    pub fn is_boundary(self) -> bool {
+        matches!(self, Kind::FixedBoundary | Kind::MovingBoundary)
+    }
+    pub const ALL: [Kind; 5] = [Kind::Fluid, Kind::FixedBoundary, Kind::MovingBoundary, Kind::Ghost, Kind::Solid];
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Fluid => "fluid",
+            Kind::FixedBoundary => "fixed-boundary",
+            Kind::MovingBoundary => "moving-boundary",
+            Kind::Ghost => "ghost",
+            Kind::Solid => "solid",
+        }
+    }
+}
+
+/// All particles of a simulation.
+#[derive(Clone, Debug, Default)]
+pub struct Particles<const D: usize> {
+    pub pos: Vec<Vector<D>>,
+    /// de-filtered velocity u
+    pub vel: Vec<Vector<D>>,
+    /// de-filtered density ρ
+    pub rho: Vec<f64>,
+    /// de-filtered pressure p
+    pub p: Vec<f64>,
+    pub mass: Vec<f64>,
+    pub kind: Vec<Kind>,
+    /// integer flag / tracer (e.g. ±1 for two water bodies)
+    pub flag: Vec<i32>,
+    /// smoothed density ⟨ρ_h⟩ (5.24)
+    pub rho_s: Vec<f64>,
+    /// smoothed pressure ⟨p_h⟩ (5.26)
+    pub p_s: Vec<f64>,
+    /// smoothed (density-weighted) velocity ũ_h (5.28)
+    pub vel_s: Vec<Vector<D>>,
+    /// the wall's outward unit normal (boundary particles; zero for fluid)
+    pub normal: Vec<Vector<D>>,
+    /// kernel completeness Σ_j w_ij dΩ_j (self included): ≈ 1 with a full support, less at a
+    /// free surface (computed by the FIT)
+    pub completeness: Vec<f64>,
+}
+
+impl<const D: usize> Particles<D> {
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    /// Append a particle; smoothed fields start equal to the de-filtered ones.
+    #[allow(clippy::too_many_arguments)]
+    pub fn push(&mut self, pos: Vector<D>, vel: Vector<D>, rho: f64, p: f64, mass: f64, kind: Kind, flag: i32) {
+        self.pos.push(pos);
+        self.vel.push(vel);
+        self.rho.push(rho);
+        self.p.push(p);
+        self.mass.push(mass);
+        self.kind.push(kind);
+        self.flag.push(flag);
+        self.rho_s.push(rho);
+        self.p_s.push(p);
+        self.vel_s.push(vel);
+        self.normal.push(Vector::<D>::zeros());
+        self.completeness.push(1.0);
+    }
+
+    /// Number of particles of each kind.
+    pub fn count(&self, kind: Kind) -> usize {
+        self.kind.iter().filter(|k| **k == kind).count()
+    }
+
+    /// Heap bytes per particle of the stored fields.
+    pub fn bytes_per_particle() -> usize {
+        let v = std::mem::size_of::<Vector<D>>();
+        4 * v + 6 * 8 + 1 + 4
+    }
+}

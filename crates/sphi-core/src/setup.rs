@@ -1,0 +1,217 @@
+//! Case → initial particles and parameters. All particles sit on one lattice anchored at
+//! `domain.min` with spacing Δx, so fluid and boundary particles interleave regularly.
+
+use crate::case::{Case, CaseError, InitialPressure, Side};
+use crate::filter::{ConvolutionFilter, DeconvolutionFilter};
+use crate::kernel::{max_order, KernelSpec};
+use crate::kernel_table::KernelTable;
+use crate::neighbours::Periodicity;
+use crate::params::{Params, TimeStep, WallParams};
+use crate::particles::{Kind, Particles, Vector};
+use crate::world::World;
+use std::collections::HashSet;
+
+/// Default mean neighbour count when neither `sph.neighbours` nor `sph.h` is given:
+/// h = 1.41 Δx, as DualSPHysics' default (coefh = 1 in 2D).
+pub const DEFAULT_NEIGHBOURS: f64 = 25.0;
+
+fn invalid(key: &str, msg: String) -> CaseError {
+    CaseError::Invalid { key: key.to_string(), msg }
+}
+
+/// Signed geometry of a wall polyline: distance to the polyline and whether a point is on
+/// its solid side (pseudo-normals at vertices).
+struct Polyline {
+    pts: Vec<Vector<2>>,
+    /// +1 if the solid is on the right of the direction of travel
+    side: f64,
+}
+
+impl Polyline {
+    /// (distance, outward-into-solid unit normal at the nearest point, point − nearest).
+    fn nearest(&self, x: &Vector<2>) -> (f64, Vector<2>, Vector<2>) {
+        let mut best = (f64::INFINITY, Vector::<2>::zeros(), Vector::<2>::zeros());
+        let n = self.pts.len();
+        for s in 0..n - 1 {
+            let (a, b) = (self.pts[s], self.pts[s + 1]);
+            let ab = b - a;
+            let t = ((x - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
+            let c = a + ab * t;
+            let d = (x - c).norm();
+            if d < best.0 - 1e-12 {
+                // normal of the segment pointing into the solid: right of travel = (dy, −dx)
+                let seg_n = Vector::<2>::new(ab[1], -ab[0]).normalize() * self.side;
+                let normal = if t <= 0.0 || t >= 1.0 {
+                    // at a vertex: average the adjacent segments' normals
+                    let v = if t <= 0.0 { s } else { s + 1 };
+                    let mut m = Vector::<2>::zeros();
+                    for q in [v.wrapping_sub(1), v] {
+                        if q < n - 1 {
+                            let e = self.pts[q + 1] - self.pts[q];
+                            m += Vector::<2>::new(e[1], -e[0]).normalize() * self.side;
+                        }
+                    }
+                    m.normalize()
+                } else {
+                    seg_n
+                };
+                best = (d, normal, x - c);
+            }
+        }
+        best
+    }
+
+    /// Is x on the solid side within `thickness`?
+    fn in_solid(&self, x: &Vector<2>, thickness: f64) -> Option<Vector<2>> {
+        let (d, n, rel) = self.nearest(x);
+        if d <= thickness && rel.dot(&n) > 1e-12 {
+            Some(n)
+        } else {
+            None
+        }
+    }
+}
+
+/// Build the world a case describes.
+pub fn build(case: &Case) -> Result<World<2>, CaseError> {
+    let dx = case.particles.spacing;
+    let s = &case.sph;
+    let spec = KernelSpec::from_name(&s.kernel, s.p, s.cutoff).map_err(|e| invalid("sph.kernel", e.to_string()))?;
+    let h = match (s.h, s.neighbours) {
+        (Some(h), _) => h,
+        (None, n) => crate::lattice::smoothing_length(n.unwrap_or(DEFAULT_NEIGHBOURS), dx),
+    };
+    let kernel = spec.build().map_err(|e| invalid("sph.kernel", e.to_string()))?;
+    let maxn = max_order(kernel.as_ref());
+    if s.order > maxn {
+        return Err(invalid("sph.order", format!("{} is too high for kernel {}: at most {maxn}", s.order, kernel.name())));
+    }
+    let w = ConvolutionFilter::new(kernel, 2).map_err(|e| invalid("sph.kernel", e.to_string()))?;
+    let phi = DeconvolutionFilter::new(w, s.order, s.deconvolution).map_err(|e| invalid("sph.order", e.to_string()))?;
+    let table = KernelTable::new(&phi);
+    let support = table.support() * h;
+    let c = case.sound_speed();
+    let ph = &case.physics;
+    let r0 = case.boundary.r0.unwrap_or(0.5 * dx);
+    let mb = ph.rho0 * dx * dx;
+    let params = Params::<2> {
+        dx,
+        h,
+        rho0: ph.rho0,
+        c,
+        k0: ph.rho0 * c * c,
+        gamma_k: ph.gamma,
+        heat_ratio: ph.heat_capacity_ratio,
+        alpha: ph.alpha,
+        nu: ph.nu,
+        gravity: Vector::<2>::new(ph.gravity[0], ph.gravity[1]),
+        pressure: case.pressure.model,
+        pressure_diffusion: case.pressure.diffusion,
+        clamp_tension: case.pressure.clamp_tension,
+        artificial_viscosity: case.viscosity.artificial,
+        motion: s.motion,
+        surface_fallback: s.surface_fallback,
+        wall: WallParams {
+            force: case.boundary.force,
+            ks: case.boundary.ks,
+            // (6.14): k^d = m_B ν / Δr_B², Δr_B the range r0 of the boundary force
+            kd: case.boundary.kd.unwrap_or(mb * ph.nu / (r0 * r0)),
+            r0,
+            strength: case.boundary.strength,
+            pressure: case.boundary.pressure,
+        },
+        dt: TimeStep {
+            fixed: case.time.dt,
+            cfl: case.time.cfl,
+            viscous: case.time.viscous,
+            thermal: case.time.thermal,
+            force: case.time.force,
+            min: case.time.min_dt,
+        },
+    };
+    let lo = Vector::<2>::new(case.domain.min[0], case.domain.min[1]);
+    let lattice = |i: i64, j: i64| lo + Vector::<2>::new((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
+    let walls: Vec<(usize, Polyline, f64)> = case
+        .wall
+        .iter()
+        .enumerate()
+        .map(|(k, wl)| {
+            let layers = wl.layers.unwrap_or_else(|| (support / dx).ceil() as usize);
+            let side = if wl.solid == Side::Right { 1.0 } else { -1.0 };
+            (k, Polyline { pts: wl.points.iter().map(|p| Vector::<2>::new(p[0], p[1])).collect(), side }, layers as f64 * dx)
+        })
+        .collect();
+    let mut p = Particles::<2>::default();
+    let g = ph.gravity[1].abs();
+    for (b, f) in case.fluid.iter().enumerate() {
+        let i0 = ((f.min[0] - lo[0]) / dx - 0.5).ceil() as i64;
+        let i1 = ((f.max[0] - lo[0]) / dx - 0.5).ceil() as i64;
+        let j0 = ((f.min[1] - lo[1]) / dx - 0.5).ceil() as i64;
+        let j1 = ((f.max[1] - lo[1]) / dx - 0.5).ceil() as i64;
+        for j in j0..j1 {
+            for i in i0..i1 {
+                let x = lattice(i, j);
+                for (k, wall, thick) in &walls {
+                    if wall.in_solid(&x, *thick).is_some() {
+                        return Err(invalid(
+                            &format!("fluid[{b}]"),
+                            format!("overlaps wall[{k}] at ({:.4}, {:.4}): fluid must lie on the wall's open side", x[0], x[1]),
+                        ));
+                    }
+                }
+                let (pr, rho) = match f.initial_pressure {
+                    InitialPressure::Zero => (0.0, ph.rho0),
+                    InitialPressure::Hydrostatic => {
+                        let pr = ph.rho0 * g * (f.max[1] - x[1]);
+                        (pr, params.density_of(pr))
+                    }
+                };
+                p.push(x, Vector::<2>::new(f.velocity[0], f.velocity[1]), rho, pr, rho * dx * dx, Kind::Fluid, f.flag);
+            }
+        }
+    }
+    if p.is_empty() {
+        return Err(invalid("fluid", "the fluid blocks contain no particle at this spacing".into()));
+    }
+    let fluid_count = p.len();
+    // boundary particles: lattice points on a wall's solid side within its thickness
+    let mut taken: HashSet<(i64, i64)> = HashSet::new();
+    for (k, wall, thick) in &walls {
+        let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        for q in &wall.pts {
+            xmin = xmin.min(q[0]);
+            xmax = xmax.max(q[0]);
+            ymin = ymin.min(q[1]);
+            ymax = ymax.max(q[1]);
+        }
+        let i0 = ((xmin - thick - lo[0]) / dx).floor() as i64 - 1;
+        let i1 = ((xmax + thick - lo[0]) / dx).ceil() as i64 + 1;
+        let j0 = ((ymin - thick - lo[1]) / dx).floor() as i64 - 1;
+        let j1 = ((ymax + thick - lo[1]) / dx).ceil() as i64 + 1;
+        if (i1 - i0) * (j1 - j0) > 50_000_000 {
+            return Err(invalid(&format!("wall[{k}]"), "wall bounding box too large for the spacing".into()));
+        }
+        for j in j0..=j1 {
+            for i in i0..=i1 {
+                let x = lattice(i, j);
+                if let Some(n) = wall.in_solid(&x, *thick) {
+                    if taken.insert((i, j)) {
+                        p.push(x, Vector::<2>::zeros(), ph.rho0, 0.0, mb, Kind::FixedBoundary, 0);
+                        let last = p.len() - 1;
+                        p.normal[last] = n;
+                    }
+                }
+            }
+        }
+    }
+    let _ = fluid_count;
+    let d = &case.domain;
+    let periodic = Periodicity {
+        lo,
+        period: [
+            if d.periodic[0] { Some(d.max[0] - d.min[0]) } else { None },
+            if d.periodic[1] { Some(d.max[1] - d.min[1]) } else { None },
+        ],
+    };
+    Ok(World::new(p, params, table, periodic, s.neighbour_search.build()))
+}

@@ -1,0 +1,315 @@
+//! The simulation façade: particles, parameters, neighbour search and the time loop
+//! {neighbours → boundary values → FIT → DIT → integrate}.
+//!
+//! Every per-particle quantity is a sum over that particle's sorted neighbour list,
+//! evaluated in parallel over particles (rayon): the result does not depend on the
+//! number of threads, bit for bit.
+
+use crate::boundary;
+use crate::dit;
+use crate::fit;
+use crate::kernel_table::KernelTable;
+use crate::motion::Prescribed;
+use crate::neighbours::{NeighbourList, NeighbourSearch, Periodicity};
+use crate::params::{Motion, Params, PressureModel};
+use crate::particles::{Kind, Particles, Vector};
+use nalgebra::SMatrix;
+
+/// D×D matrix (velocity gradients, stresses).
+pub type Matrix<const D: usize> = SMatrix<f64, D, D>;
+
+/// Errors that stop a run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SolverError {
+    #[error("non-finite {field} at particle {particle} (position {pos:?}) at step {step}, t = {time:.6} s")]
+    NonFinite { field: &'static str, particle: usize, pos: Vec<f64>, step: u64, time: f64 },
+    #[error("time step collapsed to {dt:.3e} s (floor {min:.3e}) at step {step}, t = {time:.6} s")]
+    DtCollapse { dt: f64, min: f64, step: u64, time: f64 },
+}
+
+/// Derivative buffers of one right-hand-side evaluation.
+#[derive(Clone, Debug, Default)]
+pub struct Rates<const D: usize> {
+    pub drho: Vec<f64>,
+    pub dp: Vec<f64>,
+    pub acc: Vec<Vector<D>>,
+    /// D(u|φ) (5.21)
+    pub div_u: Vec<f64>,
+    /// ∇u, rows = components of u
+    pub grad_u: Vec<Matrix<D>>,
+    /// deviatoric stress σ (2.10)
+    pub sigma: Vec<Matrix<D>>,
+    /// boundary force on each fluid particle (for the boundary work (6.12))
+    pub wall_force: Vec<Vector<D>>,
+}
+
+impl<const D: usize> Rates<D> {
+    fn resize(&mut self, n: usize) {
+        self.drho.resize(n, 0.0);
+        self.dp.resize(n, 0.0);
+        self.acc.resize(n, Vector::<D>::zeros());
+        self.div_u.resize(n, 0.0);
+        self.grad_u.resize(n, Matrix::<D>::zeros());
+        self.sigma.resize(n, Matrix::<D>::zeros());
+        self.wall_force.resize(n, Vector::<D>::zeros());
+    }
+}
+
+/// Integrator storage: the state at the start of the step.
+#[derive(Clone, Debug, Default)]
+struct Saved<const D: usize> {
+    pos: Vec<Vector<D>>,
+    vel: Vec<Vector<D>>,
+    rho: Vec<f64>,
+    p: Vec<f64>,
+}
+
+pub struct World<const D: usize> {
+    pub particles: Particles<D>,
+    pub params: Params<D>,
+    pub table: KernelTable,
+    pub periodic: Periodicity<D>,
+    pub neighbours: NeighbourList,
+    pub rates: Rates<D>,
+    /// prescribed motions of moving boundary groups, by the particle's flag
+    pub motions: Vec<(i32, Prescribed<D>)>,
+    search: Box<dyn NeighbourSearch<D>>,
+    saved: Saved<D>,
+    pub time: f64,
+    pub step: u64,
+    /// the last Δt taken
+    pub dt: f64,
+    /// accumulated boundary work (6.12), J (per unit depth in 2D)
+    pub boundary_work: f64,
+}
+
+impl<const D: usize> World<D> {
+    pub fn new(
+        particles: Particles<D>,
+        params: Params<D>,
+        table: KernelTable,
+        periodic: Periodicity<D>,
+        search: Box<dyn NeighbourSearch<D>>,
+    ) -> Self {
+        let n = particles.len();
+        let mut w = World {
+            particles,
+            params,
+            table,
+            periodic,
+            neighbours: NeighbourList::default(),
+            rates: Rates::default(),
+            motions: Vec::new(),
+            search,
+            saved: Saved::default(),
+            time: 0.0,
+            step: 0,
+            dt: 0.0,
+            boundary_work: 0.0,
+        };
+        w.rates.resize(n);
+        w
+    }
+
+    /// Kernel support radius in metres.
+    pub fn radius(&self) -> f64 {
+        self.table.support() * self.params.h
+    }
+
+    pub fn neighbour_search_name(&self) -> &'static str {
+        self.search.name()
+    }
+
+    /// One right-hand-side evaluation at the current state.
+    pub fn evaluate(&mut self) {
+        let n = self.particles.len();
+        self.rates.resize(n);
+        if self.params.pressure != PressureModel::Equation {
+            let prm = &self.params;
+            for i in 0..n {
+                if self.particles.kind[i].is_fluid() {
+                    self.particles.p[i] = prm.eos(self.particles.rho[i]);
+                }
+            }
+        }
+        let radius = self.radius();
+        self.search.update(&self.particles.pos, radius, &self.periodic, &mut self.neighbours);
+        boundary::update_wall_state(self);
+        fit::smooth(self);
+        dit::continuity_and_pressure(self);
+        dit::momentum(self);
+    }
+
+    /// The time step the rules allow now (needs a prior [`World::evaluate`]).
+    pub fn allowed_dt(&self) -> f64 {
+        let prm = &self.params;
+        if let Some(dt) = prm.dt.fixed {
+            return dt;
+        }
+        let mut umax: f64 = 0.0;
+        let mut amax: f64 = 0.0;
+        for i in 0..self.particles.len() {
+            if self.particles.kind[i].is_fluid() {
+                umax = umax.max(self.particles.vel[i].norm());
+                amax = amax.max(self.rates.acc[i].norm());
+            }
+        }
+        // acoustic limit on the particle spacing (docs/THEORY.md, "stability")
+        let mut dt = prm.dt.cfl * prm.dx / (prm.c + umax);
+        if prm.nu > 0.0 {
+            dt = dt.min(prm.dt.viscous * prm.dx * prm.dx / prm.nu);
+        }
+        if prm.pressure == PressureModel::Equation && prm.pressure_diffusion && prm.alpha > 0.0 {
+            dt = dt.min(prm.dt.thermal * prm.h * prm.h / (prm.heat_ratio.max(1.0) * prm.alpha));
+        }
+        if amax > 0.0 {
+            dt = dt.min(prm.dt.force * (prm.dx / amax).sqrt());
+        }
+        dt
+    }
+
+    fn save(&mut self) {
+        let p = &self.particles;
+        self.saved.pos.clone_from(&p.pos);
+        self.saved.vel.clone_from(&p.vel);
+        self.saved.rho.clone_from(&p.rho);
+        self.saved.p.clone_from(&p.p);
+    }
+
+    /// Advance fluid state by `h` × rates from the saved state (y = y0 + h f).
+    fn advance_from_saved(&mut self, h: f64, move_particles: bool) {
+        let move_particles = move_particles && self.params.motion != Motion::Frozen;
+        let evolve_p = self.params.pressure == PressureModel::Equation;
+        let smoothed = self.params.motion == Motion::Smoothed;
+        let p = &mut self.particles;
+        for i in 0..p.len() {
+            if !p.kind[i].is_fluid() {
+                continue;
+            }
+            p.vel[i] = self.saved.vel[i] + self.rates.acc[i] * h;
+            p.rho[i] = self.saved.rho[i] + self.rates.drho[i] * h;
+            if evolve_p {
+                p.p[i] = self.saved.p[i] + self.rates.dp[i] * h;
+            }
+            if move_particles {
+                let u = if smoothed { p.vel_s[i] } else { p.vel[i] };
+                p.pos[i] = self.saved.pos[i] + u * h;
+            }
+        }
+    }
+
+    fn place_moving_boundaries(&mut self, t: f64) {
+        if self.motions.is_empty() {
+            return;
+        }
+        for i in 0..self.particles.len() {
+            if self.particles.kind[i] != Kind::MovingBoundary {
+                continue;
+            }
+            let flag = self.particles.flag[i];
+            if let Some((_, m)) = self.motions.iter().find(|(f, _)| *f == flag) {
+                let (disp, vel) = m.at(t);
+                self.particles.pos[i] = self.saved.pos[i] + disp - m.at(self.time).0;
+                self.particles.vel[i] = vel;
+            }
+        }
+    }
+
+    /// One predictor–corrector step (Monaghan 1989, as (5.33)–(5.35)); returns Δt.
+    pub fn step(&mut self) -> Result<f64, SolverError> {
+        if self.step == 0 && self.dt == 0.0 {
+            self.evaluate();
+        }
+        let dt = self.allowed_dt();
+        if dt.is_nan() || dt < self.params.dt.min {
+            return Err(SolverError::DtCollapse { dt, min: self.params.dt.min, step: self.step, time: self.time });
+        }
+        self.save();
+        let t0 = self.time;
+        // predictor: y½ = y0 + Δt/2 f(y0)   (rates of the last evaluation are f(y0))
+        self.advance_from_saved(0.5 * dt, true);
+        self.place_moving_boundaries(t0 + 0.5 * dt);
+        self.evaluate();
+        // corrector: y½ = y0 + Δt/2 f(y½)
+        self.advance_from_saved(0.5 * dt, true);
+        // boundary work rate (6.12) at the half step
+        let mut wdot = 0.0;
+        for i in 0..self.particles.len() {
+            if self.particles.kind[i].is_fluid() {
+                wdot += self.rates.wall_force[i].dot(&self.particles.vel[i]);
+            }
+        }
+        // final: y1 = 2 y½ − y0, r1 = r0 + Δt u½
+        let evolve_p = self.params.pressure == PressureModel::Equation;
+        let smoothed = self.params.motion == Motion::Smoothed;
+        {
+            let p = &mut self.particles;
+            for i in 0..p.len() {
+                if !p.kind[i].is_fluid() {
+                    continue;
+                }
+                let u_half = if smoothed { p.vel_s[i] } else { p.vel[i] };
+                if self.params.motion != Motion::Frozen {
+                    p.pos[i] = self.saved.pos[i] + u_half * dt;
+                }
+                p.vel[i] = p.vel[i] * 2.0 - self.saved.vel[i];
+                p.rho[i] = 2.0 * p.rho[i] - self.saved.rho[i];
+                if evolve_p {
+                    p.p[i] = 2.0 * p.p[i] - self.saved.p[i];
+                }
+                if self.periodic.is_periodic() {
+                    self.periodic.wrap(&mut p.pos[i]);
+                }
+            }
+        }
+        self.place_moving_boundaries(t0 + dt);
+        self.boundary_work += wdot * dt;
+        self.time = t0 + dt;
+        self.step += 1;
+        self.dt = dt;
+        self.check_finite()?;
+        // rates at the new state: the next step's predictor and the diagnostics use them
+        self.evaluate();
+        Ok(dt)
+    }
+
+    fn check_finite(&self) -> Result<(), SolverError> {
+        let p = &self.particles;
+        for i in 0..p.len() {
+            if !p.kind[i].is_fluid() {
+                continue;
+            }
+            let field = if !p.pos[i].iter().all(|x| x.is_finite()) {
+                "position"
+            } else if !p.vel[i].iter().all(|x| x.is_finite()) {
+                "velocity"
+            } else if !p.rho[i].is_finite() || p.rho[i] <= 0.0 {
+                "density"
+            } else if !p.p[i].is_finite() {
+                "pressure"
+            } else {
+                continue;
+            };
+            return Err(SolverError::NonFinite {
+                field,
+                particle: i,
+                pos: p.pos[i].iter().copied().collect(),
+                step: self.step,
+                time: self.time,
+            });
+        }
+        Ok(())
+    }
+
+    /// Total kinetic energy ½ Σ m u² of the fluid.
+    pub fn kinetic_energy(&self) -> f64 {
+        let p = &self.particles;
+        (0..p.len()).filter(|&i| p.kind[i].is_fluid()).map(|i| 0.5 * p.mass[i] * p.vel[i].norm_squared()).sum()
+    }
+
+    /// Potential energy −Σ m g·r of the fluid.
+    pub fn potential_energy(&self) -> f64 {
+        let p = &self.particles;
+        (0..p.len()).filter(|&i| p.kind[i].is_fluid()).map(|i| -p.mass[i] * self.params.gravity.dot(&p.pos[i])).sum()
+    }
+}

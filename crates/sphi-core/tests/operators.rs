@@ -1,0 +1,161 @@
+//! The discrete SPH-i operators on analytic fields on a regular lattice, for n = 0, 1, 2:
+//! G(p) (5.20) for linear p, D(u) (5.21) and ∇u for linear u, L(κ,p) (5.23) for quadratic
+//! p, on a 40×40 lattice, checked at particles whose neighbours' supports lie inside it.
+//!
+//! Tolerance and why: on a square lattice the discrete operators reproduce these fields
+//! exactly up to the lattice moment of the kernel derivative,
+//!   β = Σ_j dΩ_j (∂φ/∂x)(r_i − r_j) (x_j − x_i)      (1 in the continuum),
+//! so G = β ∇p, D = β ∇·u, ∇u = β A, and L = λ ∇²p with the analogous second moment λ.
+//! Each test (1) checks the full solver pipeline (neighbour search, FIT, tables, DIT)
+//! against β·exact to 1e-9 relative — the implementation is exact — and (2) checks that
+//! β and λ are within the lattice-consistency error of 1. That error depends strongly on
+//! n and N_n (docs/THEORY.md, "Lattice consistency of ∇φ_n"); at N_n = 91 with the
+//! rational kernel p = 9 it is < 1e-4 (n = 0), < 1e-3 (n = 1), < 1e-2 (n = 2).
+
+use sphi_core::kernel_table::KernelTable;
+use sphi_core::lattice::{periodic_box, quiet_params, smoothing_length, table};
+use sphi_core::params::PressureModel;
+use sphi_core::particles::Vector;
+use sphi_core::world::World;
+use sphi_core::KernelSpec;
+
+const N: usize = 40;
+const DX: f64 = 0.01;
+const NN: f64 = 91.0;
+
+fn kernel_table(n: usize) -> KernelTable {
+    table(&KernelSpec::Rational { p: 9 }, 2, n).unwrap()
+}
+
+fn world(n: usize) -> World<2> {
+    let h = smoothing_length(NN, DX);
+    periodic_box(N, N, DX, quiet_params(DX, h, 10.0), kernel_table(n), [false, false])
+}
+
+/// β and λ of the lattice for the kernel table (see the module comment).
+fn lattice_moments(t: &KernelTable, h: f64) -> (f64, f64) {
+    let reach = (t.support() * h / DX).ceil() as i32 + 1;
+    let (mut beta, mut lam) = (0.0, 0.0);
+    let vol = DX * DX;
+    for i in -reach..=reach {
+        for j in -reach..=reach {
+            let (x, y) = (i as f64 * DX, j as f64 * DX);
+            let r = x.hypot(y);
+            if r == 0.0 {
+                continue;
+            }
+            let dphi = t.eval(r / h).dphi / h.powi(3);
+            // ∇_i φ(r_i − r_j) with r_i = 0, r_j = (x, y): dφ/dr · (−x, −y)/r
+            beta += vol * dphi * (-x / r) * x;
+            // L of p = x²: 2 Σ dΩ (p_i − p_j) (r_ij·∇φ)/r² = 2 Σ dΩ (−x²) dφ/dr / r
+            lam += 2.0 * vol * (-x * x) * dphi / r;
+        }
+    }
+    (beta, lam / 2.0)
+}
+
+/// Particles two support radii from the lattice edge: they and all their neighbours have a
+/// full support (so the FIT of a linear or quadratic field is exact for the neighbours too).
+fn interior(w: &World<2>) -> Vec<usize> {
+    let r = 2.0 * w.radius() + 0.5 * DX;
+    let l = N as f64 * DX;
+    (0..w.particles.len())
+        .filter(|&i| {
+            let x = w.particles.pos[i];
+            x[0] > r && x[0] < l - r && x[1] > r && x[1] < l - r
+        })
+        .collect()
+}
+
+fn consistency_bound(n: usize) -> f64 {
+    [1e-4, 1e-3, 1e-2][n]
+}
+
+#[test]
+fn gradient_of_linear_pressure() {
+    for n in 0..=2 {
+        let mut w = world(n);
+        let (beta, _) = lattice_moments(&w.table, w.params.h);
+        assert!((beta - 1.0).abs() < consistency_bound(n), "n {n}: β = {beta}");
+        w.params.pressure = PressureModel::Equation; // p as set, no EOS
+        let b = Vector::<2>::new(300.0, -120.0);
+        for i in 0..w.particles.len() {
+            w.particles.p[i] = 50.0 + b.dot(&w.particles.pos[i]);
+        }
+        w.evaluate();
+        let inner = interior(&w);
+        assert!(inner.len() > 150, "{}", inner.len());
+        for &i in &inner {
+            let g = -w.rates.acc[i] * w.particles.rho[i]; // ρ du/dt = −G(p)
+            let err = (g - b * beta).norm() / b.norm();
+            assert!(err < 1e-9, "n {n} particle {i}: G = {g:?} vs β b = {:?} (rel {err:.2e})", b * beta);
+        }
+    }
+}
+
+#[test]
+fn divergence_and_gradient_of_linear_velocity() {
+    for n in 0..=2 {
+        let mut w = world(n);
+        let (beta, _) = lattice_moments(&w.table, w.params.h);
+        let a = nalgebra::Matrix2::new(0.3, -0.2, 0.5, 0.1);
+        for i in 0..w.particles.len() {
+            w.particles.vel[i] = a * w.particles.pos[i];
+        }
+        w.evaluate();
+        for &i in &interior(&w) {
+            let div = w.rates.div_u[i];
+            assert!((div - beta * a.trace()).abs() < 1e-9 * a.norm(), "n {n}: div {div} vs {}", beta * a.trace());
+            let g = w.rates.grad_u[i];
+            assert!((g - a * beta).norm() < 1e-9 * a.norm(), "n {n}: ∇u {g} vs {}", a * beta);
+        }
+    }
+}
+
+#[test]
+fn laplacian_of_quadratic_pressure() {
+    for n in 0..=2 {
+        let mut w = world(n);
+        let (_, lam) = lattice_moments(&w.table, w.params.h);
+        assert!((lam - 1.0).abs() < 10.0 * consistency_bound(n), "n {n}: λ = {lam}");
+        w.params.pressure = PressureModel::Equation;
+        w.params.pressure_diffusion = true;
+        w.params.alpha = 1.0;
+        w.params.heat_ratio = 1.0;
+        w.params.gamma_k = 0.0; // κ = 1/K0 constant: dp/dt = K0 γα ∇·(κ∇p) = α ∇²p
+        let (ax, ay) = (2.0e4, 7.0e3);
+        for i in 0..w.particles.len() {
+            let x = w.particles.pos[i];
+            w.particles.p[i] = ax * x[0] * x[0] + ay * x[1] * x[1];
+        }
+        w.evaluate();
+        let lap = 2.0 * (ax + ay);
+        for &i in &interior(&w) {
+            let got = w.rates.dp[i] / w.params.alpha;
+            assert!((got - lam * lap).abs() < 1e-8 * lap, "n {n}: ∇²p {got} vs λ∇²p {}", lam * lap);
+        }
+    }
+}
+
+/// Bit-identical results for 1 and 2 threads: every sum runs over a sorted neighbour list.
+#[test]
+fn thread_count_does_not_change_results() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let h = smoothing_length(19.0, DX);
+            let mut w = periodic_box(24, 24, DX, quiet_params(DX, h, 10.0), table(&KernelSpec::QuinticSpline, 2, 1).unwrap(), [true, false]);
+            let mut rng = sphi_core::lattice::SplitMix(7);
+            for i in 0..w.particles.len() {
+                w.particles.vel[i] = Vector::<2>::new(rng.next_f64(), rng.next_f64()) * 0.01;
+            }
+            for _ in 0..30 {
+                w.step().unwrap();
+            }
+            (w.particles.pos.clone(), w.particles.vel.clone(), w.particles.rho.clone(), w.particles.p.clone())
+        })
+    };
+    let a = run(1);
+    let b = run(2);
+    assert!(a == b, "results differ between 1 and 2 threads");
+}
