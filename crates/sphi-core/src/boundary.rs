@@ -24,7 +24,9 @@ pub fn update_wall_state<const D: usize>(world: &mut World<D>) {
     let nl = &world.neighbours;
     let pt = &mut world.particles;
     let (pos, vel, kind) = (&pt.pos, &pt.vel, &pt.kind);
-    let (rho_in, p_in) = (pt.rho.clone(), pt.p.clone());
+    world.scratch.0.clone_from(&pt.rho);
+    world.scratch.1.clone_from(&pt.p);
+    let (rho_in, p_in) = (&world.scratch.0, &world.scratch.1);
     pt.rho
         .par_iter_mut()
         .zip(pt.p.par_iter_mut())

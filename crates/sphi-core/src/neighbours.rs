@@ -92,6 +92,7 @@ pub struct CellList<const D: usize> {
     cell_start: Vec<u32>,
     cell_items: Vec<u32>,
     cell_of: Vec<u32>,
+    fill: Vec<u32>,
 }
 
 #[derive(Clone, Copy)]
@@ -189,10 +190,10 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
         }
         self.cell_items.clear();
         self.cell_items.resize(n, 0);
-        let mut fill = self.cell_start.clone();
+        self.fill.clone_from(&self.cell_start);
         for (i, &c) in self.cell_of.iter().enumerate() {
-            self.cell_items[fill[c as usize] as usize] = i as u32;
-            fill[c as usize] += 1;
+            self.cell_items[self.fill[c as usize] as usize] = i as u32;
+            self.fill[c as usize] += 1;
         }
         let r2 = radius * radius;
         let (start, items) = (&self.cell_start, &self.cell_items);

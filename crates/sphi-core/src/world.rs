@@ -81,6 +81,9 @@ pub struct World<const D: usize> {
     pub dt: f64,
     /// accumulated boundary work (6.12), J (per unit depth in 2D)
     pub boundary_work: f64,
+    /// copies of ρ and p read by the wall update while it writes the walls' entries
+    /// (kept to reuse their capacity: no allocation in the time loop)
+    pub(crate) scratch: (Vec<f64>, Vec<f64>),
 }
 
 impl<const D: usize> World<D> {
@@ -106,6 +109,7 @@ impl<const D: usize> World<D> {
             step: 0,
             dt: 0.0,
             boundary_work: 0.0,
+            scratch: (Vec::new(), Vec::new()),
         };
         w.rates.resize(n);
         w
