@@ -250,11 +250,14 @@ pub struct Pressure {
     /// use max(p, 0) in the pressure-gradient sum (no tension)
     #[serde(default)]
     pub clamp_tension: bool,
+    /// δ of the Molteni–Colagrossi density diffusion (δ-SPH: 0.1; 0 = off)
+    #[serde(default)]
+    pub delta: f64,
 }
 
 impl Default for Pressure {
     fn default() -> Self {
-        Pressure { model: d_pmodel(), diffusion: true, clamp_tension: false }
+        Pressure { model: d_pmodel(), diffusion: true, clamp_tension: false, delta: 0.0 }
     }
 }
 
@@ -520,6 +523,10 @@ impl Case {
         nonneg("sph.surface_fallback", s.surface_fallback)?;
         if s.surface_fallback > 1.0 {
             return Err(invalid("sph.surface_fallback", format!("must be in [0, 1], got {}", s.surface_fallback)));
+        }
+        nonneg("pressure.delta", self.pressure.delta)?;
+        if self.pressure.delta > 1.0 {
+            return Err(invalid("pressure.delta", format!("must be in [0, 1], got {}", self.pressure.delta)));
         }
         nonneg("viscosity.artificial", self.viscosity.artificial)?;
         let b = &self.boundary;

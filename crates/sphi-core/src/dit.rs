@@ -72,10 +72,15 @@ pub fn continuity_and_pressure<const D: usize>(world: &mut World<D>) {
             let mut s_grad = Matrix::<D>::zeros();
             let mut l_kp = 0.0;
             let mut l_rho = 0.0;
+            let mut delta = 0.0;
             for &j in nl.of(i) {
                 let j = j as usize;
-                let Pair { dx, r: rr, gphi, vol, .. } = ctx.pair(i, j, plain);
+                let Pair { dx, r: rr, kv, gphi, vol } = ctx.pair(i, j, plain);
                 let boundary = pt.kind[j].is_boundary();
+                if prm.density_diffusion > 0.0 && !boundary {
+                    // Molteni & Colagrossi (2009): r_ji·∇_i w_ij = −r dw/dr
+                    delta += 2.0 * (pt.rho[j] - rho_i) * (-rr * kv.dw * ctx.inv_hd1) / (rr * rr) * vol;
+                }
                 // (5.21): ũ_j of a wall is the wall's own velocity; ∇u uses the no-slip ghost
                 let u_div = if boundary { pt.vel[j] } else { pt.vel_s[j] };
                 let u_grad = pt.vel_s[j];
@@ -95,7 +100,7 @@ pub fn continuity_and_pressure<const D: usize>(world: &mut World<D>) {
             }
             *div = -s_div / rho_i;
             *grad = -s_grad / rho_i;
-            *drho = -rho_i * *div; // (5.29)
+            *drho = -rho_i * *div + prm.density_diffusion * prm.h * prm.c * delta; // (5.29) [+ δ-SPH]
             *dp = if prm.pressure == PressureModel::Equation {
                 // (5.30): κ_s dp/dt = −D(u) + γ α L(κ_s, p) − α L(1/ρ, ρ)
                 let mut rhs = -*div;

@@ -105,6 +105,9 @@ pub struct Params<const D: usize> {
     pub pressure: PressureModel,
     /// include the L terms of (5.30)
     pub pressure_diffusion: bool,
+    /// δ of the Molteni–Colagrossi (2009) density diffusion δ h c Σ_j 2(ρ_j − ρ_i)
+    /// (r_ji·∇_i w_ij)/r_ij² dΩ_j added to dρ/dt (0 = off; δ-SPH uses 0.1)
+    pub density_diffusion: f64,
     /// use max(p, 0) in the pressure-gradient sum G(p|φ) (no tension: a free-surface
     /// stabiliser against the tensile instability; the pressure field itself is unchanged)
     pub clamp_tension: bool,

@@ -108,6 +108,7 @@ pub fn build(case: &Case) -> Result<World<2>, CaseError> {
         pressure: case.pressure.model,
         pressure_diffusion: case.pressure.diffusion,
         clamp_tension: case.pressure.clamp_tension,
+        density_diffusion: case.pressure.delta,
         artificial_viscosity: case.viscosity.artificial,
         motion: s.motion,
         surface_fallback: s.surface_fallback,

@@ -159,3 +159,24 @@ fn thread_count_does_not_change_results() {
     let b = run(2);
     assert!(a == b, "results differ between 1 and 2 threads");
 }
+
+/// δ-SPH density diffusion (Molteni & Colagrossi 2009) is δ h c ∇²ρ: exact for a quadratic
+/// density up to the lattice moment λ of ∇w.
+#[test]
+fn density_diffusion_is_a_laplacian() {
+    let mut w = world(0);
+    let (_, lam) = lattice_moments(&w.table, w.params.h); // n = 0: the table's ∇φ is ∇w
+    w.params.density_diffusion = 0.1;
+    let a = 3.0e3;
+    for i in 0..w.particles.len() {
+        let x = w.particles.pos[i];
+        w.particles.rho[i] = 1000.0 + a * x[0] * x[0];
+        w.particles.mass[i] = w.particles.rho[i] * DX * DX;
+    }
+    w.evaluate();
+    let expect = 0.1 * w.params.h * w.params.c * lam * 2.0 * a;
+    for &i in &interior(&w) {
+        let got = w.rates.drho[i];
+        assert!((got - expect).abs() < 1e-6 * expect, "dρ/dt {got} vs δhcλ∇²ρ {expect}");
+    }
+}
