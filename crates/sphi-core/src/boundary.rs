@@ -27,13 +27,15 @@ pub fn update_wall_state<const D: usize>(world: &mut World<D>) {
     world.scratch.0.clone_from(&pt.rho);
     world.scratch.1.clone_from(&pt.p);
     let (rho_in, p_in) = (&world.scratch.0, &world.scratch.1);
+    let g = prm.gravity.norm();
+    let up = if g > 0.0 { -prm.gravity / g } else { Vector::<D>::zeros() };
     pt.rho
         .par_iter_mut()
         .zip(pt.p.par_iter_mut())
         .zip(pt.rho_s.par_iter_mut().zip(pt.p_s.par_iter_mut()))
-        .zip(pt.vel_s.par_iter_mut())
+        .zip(pt.vel_s.par_iter_mut().zip(pt.dry.par_iter_mut()))
         .enumerate()
-        .for_each(|(i, (((rho, p), (rho_s, p_s)), vel_s))| {
+        .for_each(|(i, (((rho, p), (rho_s, p_s)), (vel_s, dry)))| {
             if !kind[i].is_boundary() {
                 return;
             }
@@ -41,6 +43,7 @@ pub fn update_wall_state<const D: usize>(world: &mut World<D>) {
             let mut sp = 0.0;
             let mut sr = Vector::<D>::zeros();
             let mut su = Vector::<D>::zeros();
+            let mut highest = f64::NEG_INFINITY;
             for &j in nl.of(i) {
                 let j = j as usize;
                 if !kind[j].is_fluid() {
@@ -49,6 +52,7 @@ pub fn update_wall_state<const D: usize>(world: &mut World<D>) {
                 let dx = per.displacement(&pos[i], &pos[j]);
                 let w = table.eval(dx.norm() / h).w * inv_hd;
                 sw += w;
+                highest = highest.max(-dx.dot(&up));
                 sp += p_in[j] * w;
                 sr += dx * (rho_in[j] * w);
                 su += vel[j] * w;
@@ -61,6 +65,9 @@ pub fn update_wall_state<const D: usize>(world: &mut World<D>) {
             } else {
                 (0.0, vel[i])
             };
+            // above the free surface: no fluid neighbour within Δx/2 of its height or higher
+            // (one without fluid neighbours is in no fluid particle's support either)
+            *dry = prm.wall.dry_above_surface && highest.is_finite() && highest < -0.5 * prm.dx;
             *p = pw;
             *rho = if prm.wall.pressure == WallPressure::Extrapolated { prm.density_of(pw) } else { prm.rho0 };
             *p_s = *p;

@@ -297,11 +297,14 @@ pub struct Boundary {
     /// extrapolated (boundary particles carry the fluid's pressure) or none
     #[serde(default = "d_wallp")]
     pub pressure: crate::params::WallPressure,
+    /// boundary particles above the free surface are left out of the fluid's sums
+    #[serde(default)]
+    pub dry_above_surface: bool,
 }
 
 impl Default for Boundary {
     fn default() -> Self {
-        Boundary { force: d_force(), ks: 0.0, kd: None, r0: None, strength: 0.0, pressure: d_wallp() }
+        Boundary { force: d_force(), ks: 0.0, kd: None, r0: None, strength: 0.0, pressure: d_wallp(), dry_above_surface: false }
     }
 }
 

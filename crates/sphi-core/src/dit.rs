@@ -75,6 +75,9 @@ pub fn continuity_and_pressure<const D: usize>(world: &mut World<D>) {
             let mut delta = 0.0;
             for &j in nl.of(i) {
                 let j = j as usize;
+                if pt.dry[j] {
+                    continue;
+                }
                 let Pair { dx, r: rr, kv, gphi, vol } = ctx.pair(i, j, plain);
                 let boundary = pt.kind[j].is_boundary();
                 if prm.density_diffusion > 0.0 && !boundary {
@@ -145,6 +148,11 @@ pub fn momentum<const D: usize>(world: &mut World<D>) {
         for &j in nl.of(i) {
             let j = j as usize;
             let Pair { dx, r: rr, kv, gphi, vol } = ctx.pair(i, j, plain);
+            if pt.dry[j] {
+                // a dry boundary particle only repels
+                f_wall += wall_force(&prm.wall, &dx, rr, &(pt.vel[i] - pt.vel[j]), pt.mass[i], pt.mass[j], kv.w / w0);
+                continue;
+            }
             let (rho_j, rs_j) = (pt.rho[j], pt.rho_s[j]);
             // (5.20)
             let (pi_g, pj_g) = if prm.clamp_tension { (p_i.max(0.0), pt.p[j].max(0.0)) } else { (p_i, pt.p[j]) };

@@ -20,7 +20,7 @@ pub fn smooth<const D: usize>(world: &mut World<D>) {
     let nl = &world.neighbours;
     let p = &mut world.particles;
     let w0 = table.eval(0.0).w * inv_hd;
-    let (pos, vel, rho, pr, mass, kind) = (&p.pos, &p.vel, &p.rho, &p.p, &p.mass, &p.kind);
+    let (pos, vel, rho, pr, mass, kind, dry) = (&p.pos, &p.vel, &p.rho, &p.p, &p.mass, &p.kind, &p.dry);
     p.rho_s
         .par_iter_mut()
         .zip(p.p_s.par_iter_mut())
@@ -37,6 +37,9 @@ pub fn smooth<const D: usize>(world: &mut World<D>) {
             let mut d_u = Vector::<D>::zeros();
             for &j in nl.of(i) {
                 let j = j as usize;
+                if dry[j] {
+                    continue; // a dry boundary particle
+                }
                 let dx = per.displacement(&pos[i], &pos[j]);
                 let r = dx.norm();
                 let w = table.eval(r / h).w * inv_hd;

@@ -36,7 +36,15 @@ pub fn quiet_params<const D: usize>(dx: f64, h: f64, c: f64) -> Params<D> {
         artificial_viscosity: 0.0,
         motion: Motion::Defiltered,
         surface_fallback: 0.0,
-        wall: WallParams { force: WallForce::None, ks: 0.0, kd: 0.0, r0: 0.0, strength: 0.0, pressure: WallPressure::None },
+        wall: WallParams {
+            force: WallForce::None,
+            ks: 0.0,
+            kd: 0.0,
+            r0: 0.0,
+            strength: 0.0,
+            pressure: WallPressure::None,
+            dry_above_surface: false,
+        },
         dt: TimeStep { fixed: Some(0.1 * dx / c), cfl: 0.1, viscous: 0.125, thermal: 0.25, force: 0.25, min: 0.0 },
     }
 }

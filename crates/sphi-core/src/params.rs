@@ -64,6 +64,10 @@ pub struct WallParams {
     /// D of (6.1) or K of (6.2)
     pub strength: f64,
     pub pressure: WallPressure,
+    /// boundary particles above the local free surface (no fluid neighbour higher than
+    /// Δx/2 below them, against gravity) are "dry": left out of the fluid's sums, they only
+    /// repel. Otherwise they act as fluid at p = 0, ρ0 next to the contact line.
+    pub dry_above_surface: bool,
 }
 
 /// Time-step rule: fixed, or the minimum of the criteria.

@@ -65,6 +65,9 @@ pub struct Particles<const D: usize> {
     /// kernel completeness Σ_j w_ij dΩ_j (self included): ≈ 1 with a full support, less at a
     /// free surface (computed by the FIT)
     pub completeness: Vec<f64>,
+    /// boundary particles without enough fluid support to take part in the sums
+    /// (`boundary.wet_fraction`); always false for fluid
+    pub dry: Vec<bool>,
 }
 
 impl<const D: usize> Particles<D> {
@@ -90,6 +93,7 @@ impl<const D: usize> Particles<D> {
         self.vel_s.push(vel);
         self.normal.push(Vector::<D>::zeros());
         self.completeness.push(1.0);
+        self.dry.push(false);
     }
 
     /// Number of particles of each kind.

@@ -120,6 +120,7 @@ pub fn build(case: &Case) -> Result<World<2>, CaseError> {
             r0,
             strength: case.boundary.strength,
             pressure: case.boundary.pressure,
+            dry_above_surface: case.boundary.dry_above_surface,
         },
         dt: TimeStep {
             fixed: case.time.dt,

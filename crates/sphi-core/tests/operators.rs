@@ -180,3 +180,50 @@ fn density_diffusion_is_a_laplacian() {
         assert!((got - expect).abs() < 1e-6 * expect, "dρ/dt {got} vs δhcλ∇²ρ {expect}");
     }
 }
+
+/// `boundary.dry_above_surface`: in a tank filled to 0.3 m, boundary particles that see
+/// the water only below them (above the free surface) are dry (left out of the sums), those
+/// beside and below the water are not.
+#[test]
+fn boundary_particles_above_the_surface_are_dry() {
+    let text = r#"
+        [domain]
+        min = [-0.1, -0.1]
+        max = [0.5, 0.6]
+        [particles]
+        spacing = 0.01
+        [[fluid]]
+        min = [0.0, 0.0]
+        max = [0.4, 0.3]
+        [[wall]]
+        points = [[0.0, 0.5], [0.0, 0.0], [0.4, 0.0], [0.4, 0.5]]
+        [physics]
+        c = 17.0
+        [boundary]
+        dry_above_surface = true
+        [time]
+        end = 0.01
+    "#;
+    let case = sphi_core::case::Case::from_toml_str(text, &[]).unwrap();
+    let mut w = sphi_core::setup::build(&case).unwrap();
+    w.evaluate();
+    let p = &w.particles;
+    let (mut dry_above, mut wet_below) = (0, 0);
+    for i in 0..p.len() {
+        if !p.kind[i].is_boundary() {
+            assert!(!p.dry[i]);
+            continue;
+        }
+        let y = p.pos[i][1];
+        let sees_fluid = w.neighbours.of(i).iter().any(|&j| p.kind[j as usize].is_fluid());
+        if y > 0.3 && sees_fluid {
+            assert!(p.dry[i], "boundary particle at {:?} should be dry", p.pos[i]);
+            dry_above += 1;
+        }
+        if y < 0.29 && sees_fluid {
+            assert!(!p.dry[i], "boundary particle at {:?} beside/below the water should be wet", p.pos[i]);
+            wet_below += 1;
+        }
+    }
+    assert!(dry_above >= 4 && wet_below > 200, "{dry_above} {wet_below}");
+}
