@@ -89,7 +89,7 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<(), CliError> {
 }
 
 impl RunOutput {
-    pub fn create(dir: &Path, case: &sphi_core::case::Case, world: &sphi_core::world::World<2>) -> Result<Self, CliError> {
+    pub fn create(dir: &Path, case: &sphi_core::case::Case) -> Result<Self, CliError> {
         use std::io::Write;
         std::fs::create_dir_all(dir).map_err(io_err(dir))?;
         write_atomic(&dir.join("case.toml"), &case.to_toml())?;
@@ -117,7 +117,6 @@ impl RunOutput {
         let mut energy = std::io::BufWriter::new(std::fs::File::create(&epath).map_err(io_err(&epath))?);
         writeln!(energy, "time,kinetic,potential,boundary_work,fluid_particles").map_err(io_err(&epath))?;
         energy.flush().map_err(io_err(&epath))?;
-        let _ = world;
         Ok(RunOutput { dir: dir.to_path_buf(), h5, probes, energy, snapshots: Vec::new(), last_step: None })
     }
 

@@ -26,17 +26,17 @@ pub struct RunArgs {
 }
 
 /// Load and validate a case file with overrides.
-pub fn load_case(path: &Path, overrides: &[String]) -> Result<(Case, String), CliError> {
+pub fn load_case(path: &Path, overrides: &[String]) -> Result<Case, CliError> {
     let text = std::fs::read_to_string(path).map_err(|e| CliError::Usage(format!("cannot read case file {}: {e}", path.display())))?;
     let mut case = Case::from_toml_str(&text, overrides).map_err(|e| CliError::Case(format!("{}: {e}", path.display())))?;
     if case.name.is_none() {
         case.name = path.file_stem().map(|s| s.to_string_lossy().into_owned());
     }
-    Ok((case, text))
+    Ok(case)
 }
 
 pub fn run(a: &RunArgs) -> Result<(), CliError> {
-    let (case, _) = load_case(&a.case, &a.set)?;
+    let case = load_case(&a.case, &a.set)?;
     let out_dir = a.out.clone().unwrap_or_else(|| match &case.output.dir {
         Some(d) => PathBuf::from(d),
         None => PathBuf::from("runs").join(case.name.as_deref().unwrap_or("run")),
@@ -47,7 +47,7 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
 /// Run a validated case into `out_dir`.
 pub fn simulate(case: &Case, out_dir: &Path, progress: bool) -> Result<(), CliError> {
     let mut world = sphi_core::setup::build(case).map_err(|e| CliError::Case(e.to_string()))?;
-    let mut out = RunOutput::create(out_dir, case, &world)?;
+    let mut out = RunOutput::create(out_dir, case)?;
     let end = case.time.end;
     let snap_every = case.output.snapshot_every.unwrap_or(end / 50.0);
     let probe_every = case.output.probe_every.unwrap_or(end / 1000.0);

@@ -80,7 +80,7 @@ pub fn sample(world: &World<2>, probe: &Probe, domain_min: [f64; 2], domain_max:
             pressure_at(world, &Vector::<2>::new(a[0], a[1]))
         }
         ProbeKind::Wall => {
-            // average over 11 points of the segment, skipping dry points
+            // average over 11 points of the segment; dry points count as zero (atmospheric) pressure
             let f = probe.from.unwrap_or([0.0, 0.0]);
             let t = probe.to.unwrap_or([0.0, 0.0]);
             let (a, b) = (Vector::<2>::new(f[0], f[1]), Vector::<2>::new(t[0], t[1]));

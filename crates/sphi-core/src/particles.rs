@@ -100,10 +100,4 @@ impl<const D: usize> Particles<D> {
     pub fn count(&self, kind: Kind) -> usize {
         self.kind.iter().filter(|k| **k == kind).count()
     }
-
-    /// Heap bytes per particle of the stored fields.
-    pub fn bytes_per_particle() -> usize {
-        let v = std::mem::size_of::<Vector<D>>();
-        4 * v + 6 * 8 + 1 + 4
-    }
 }

@@ -175,7 +175,6 @@ pub fn build(case: &Case) -> Result<World<2>, CaseError> {
     if p.is_empty() {
         return Err(invalid("fluid", "the fluid blocks contain no particle at this spacing".into()));
     }
-    let fluid_count = p.len();
     // boundary particles: lattice points on a wall's solid side within its thickness
     let mut taken: HashSet<(i64, i64)> = HashSet::new();
     for (k, wall, thick) in &walls {
@@ -206,7 +205,6 @@ pub fn build(case: &Case) -> Result<World<2>, CaseError> {
             }
         }
     }
-    let _ = fluid_count;
     let d = &case.domain;
     let periodic = Periodicity {
         lo,

@@ -180,24 +180,33 @@ impl<const D: usize> World<D> {
         self.saved.p.clone_from(&p.p);
     }
 
-    /// Advance fluid state by `h` × rates from the saved state (y = y0 + h f).
-    fn advance_from_saved(&mut self, h: f64, move_particles: bool) {
-        let move_particles = move_particles && self.params.motion != Motion::Frozen;
+    /// The velocity that moves particle i (5.32): u, or ũ with `sph.motion = "smoothed"`;
+    /// `None` when particles are frozen.
+    fn motion_velocity(&self, i: usize) -> Option<Vector<D>> {
+        match self.params.motion {
+            Motion::Defiltered => Some(self.particles.vel[i]),
+            Motion::Smoothed => Some(self.particles.vel_s[i]),
+            Motion::Frozen => None,
+        }
+    }
+
+    /// Half step from the saved state, y = y0 + h f: velocity, density and pressure from
+    /// the last rates, then the position with the velocity just obtained (for smoothed
+    /// motion, the ũ of the last evaluation).
+    fn advance_from_saved(&mut self, h: f64) {
         let evolve_p = self.params.pressure == PressureModel::Equation;
-        let smoothed = self.params.motion == Motion::Smoothed;
-        let p = &mut self.particles;
-        for i in 0..p.len() {
-            if !p.kind[i].is_fluid() {
+        for i in 0..self.particles.len() {
+            if !self.particles.kind[i].is_fluid() {
                 continue;
             }
+            let p = &mut self.particles;
             p.vel[i] = self.saved.vel[i] + self.rates.acc[i] * h;
             p.rho[i] = self.saved.rho[i] + self.rates.drho[i] * h;
             if evolve_p {
                 p.p[i] = self.saved.p[i] + self.rates.dp[i] * h;
             }
-            if move_particles {
-                let u = if smoothed { p.vel_s[i] } else { p.vel[i] };
-                p.pos[i] = self.saved.pos[i] + u * h;
+            if let Some(u) = self.motion_velocity(i) {
+                self.particles.pos[i] = self.saved.pos[i] + u * h;
             }
         }
     }
@@ -231,11 +240,11 @@ impl<const D: usize> World<D> {
         self.save();
         let t0 = self.time;
         // predictor: y½ = y0 + Δt/2 f(y0)   (rates of the last evaluation are f(y0))
-        self.advance_from_saved(0.5 * dt, true);
+        self.advance_from_saved(0.5 * dt);
         self.place_moving_boundaries(t0 + 0.5 * dt);
         self.evaluate();
         // corrector: y½ = y0 + Δt/2 f(y½)
-        self.advance_from_saved(0.5 * dt, true);
+        self.advance_from_saved(0.5 * dt);
         // boundary work rate (6.12) at the half step
         let mut wdot = 0.0;
         for i in 0..self.particles.len() {
@@ -245,17 +254,15 @@ impl<const D: usize> World<D> {
         }
         // final: y1 = 2 y½ − y0, r1 = r0 + Δt u½
         let evolve_p = self.params.pressure == PressureModel::Equation;
-        let smoothed = self.params.motion == Motion::Smoothed;
-        {
-            let p = &mut self.particles;
-            for i in 0..p.len() {
-                if !p.kind[i].is_fluid() {
-                    continue;
-                }
-                let u_half = if smoothed { p.vel_s[i] } else { p.vel[i] };
-                if self.params.motion != Motion::Frozen {
-                    p.pos[i] = self.saved.pos[i] + u_half * dt;
-                }
+        for i in 0..self.particles.len() {
+            if !self.particles.kind[i].is_fluid() {
+                continue;
+            }
+            if let Some(u_half) = self.motion_velocity(i) {
+                self.particles.pos[i] = self.saved.pos[i] + u_half * dt;
+            }
+            {
+                let p = &mut self.particles;
                 p.vel[i] = p.vel[i] * 2.0 - self.saved.vel[i];
                 p.rho[i] = 2.0 * p.rho[i] - self.saved.rho[i];
                 if evolve_p {
