@@ -80,4 +80,6 @@ pub enum CliError {
     Solver(String),
     #[error("{0}")]
     Io(String),
+    #[error("interrupted at t = {time:.6} s; the results so far are in {dir}")]
+    Interrupted { time: f64, dir: String },
 }

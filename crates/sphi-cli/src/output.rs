@@ -70,7 +70,6 @@ pub fn write_filter_profiles(
 /// probes.csv, energy.csv, summary.json and case.toml (the resolved case).
 pub struct RunOutput {
     dir: std::path::PathBuf,
-    h5: hdf5::File,
     probes: std::io::BufWriter<std::fs::File>,
     energy: std::io::BufWriter<std::fs::File>,
     snapshots: Vec<(f64, u64, usize)>,
@@ -95,7 +94,7 @@ impl RunOutput {
         write_atomic(&dir.join("case.toml"), &case.to_toml())?;
         let h5path = dir.join("particles.h5");
         let e = h5err(&h5path);
-        let h5 = hdf5::File::create(&h5path).map_err(&e)?;
+        let h5 = unlocked().create(&h5path).map_err(&e)?;
         let text = case.to_toml().parse::<hdf5::types::VarLenUnicode>().unwrap_or_default();
         h5.new_attr::<hdf5::types::VarLenUnicode>().create("case").and_then(|a| a.write_scalar(&text)).map_err(&e)?;
         let units = "position m; velocity m/s; density kg/m^3; pressure Pa; mass kg (per unit depth in 2D); time s"
@@ -117,7 +116,8 @@ impl RunOutput {
         let mut energy = std::io::BufWriter::new(std::fs::File::create(&epath).map_err(io_err(&epath))?);
         writeln!(energy, "time,kinetic,potential,boundary_work,fluid_particles").map_err(io_err(&epath))?;
         energy.flush().map_err(io_err(&epath))?;
-        Ok(RunOutput { dir: dir.to_path_buf(), h5, probes, energy, snapshots: Vec::new(), last_step: None })
+        drop(h5);
+        Ok(RunOutput { dir: dir.to_path_buf(), probes, energy, snapshots: Vec::new(), last_step: None })
     }
 
     pub fn probe_row(&mut self, t: f64, values: &[f64]) -> Result<(), CliError> {
@@ -160,7 +160,10 @@ impl RunOutput {
         let e = h5err(&path);
         let k = self.snapshots.len();
         let name = format!("snapshot_{k:06}");
-        let g = self.h5.create_group(&name).map_err(&e)?;
+        // opened per snapshot and closed again, so that h5py and ParaView can read the
+        // file while the run goes on (HDF5 locks a file that a writer holds open)
+        let h5 = unlocked().append(&path).map_err(&e)?;
+        let g = h5.create_group(&name).map_err(&e)?;
         g.new_attr::<f64>().create("time").and_then(|a| a.write_scalar(&w.time)).map_err(&e)?;
         g.new_attr::<u64>().create("step").and_then(|a| a.write_scalar(&w.step)).map_err(&e)?;
         let p = &w.particles;
@@ -179,7 +182,8 @@ impl RunOutput {
         let kind: Vec<i32> = p.kind.iter().map(|k| *k as u8 as i32).collect();
         g.new_dataset::<i32>().shape([n]).create("kind").and_then(|d| d.write_raw(&kind)).map_err(&e)?;
         g.new_dataset::<i32>().shape([n]).create("flag").and_then(|d| d.write_raw(&p.flag)).map_err(&e)?;
-        self.h5.flush().map_err(&e)?;
+        drop(g);
+        h5.close().map_err(&e)?;
         self.snapshots.push((w.time, w.step, n));
         self.last_step = Some(w.step);
         write_atomic(&self.dir.join("particles.xdmf"), &xdmf(&self.snapshots))
@@ -256,4 +260,56 @@ pub fn xdmf(snaps: &[(f64, u64, usize)]) -> String {
     }
     s.push_str("    </Grid>\n  </Domain>\n</Xdmf>\n");
     s
+}
+
+/// HDF5 file options without file locking: a notebook holding `particles.h5` open (h5py,
+/// ParaView) must not make the running simulation's next snapshot fail, nor the other way
+/// round. Safe here: one writer, which only appends whole groups.
+fn unlocked() -> hdf5::FileBuilder {
+    let mut b = hdf5::File::with_options();
+    b.with_fapl(|p| p.file_locking(false));
+    b
+}
+
+/// One dataset of a snapshot, as read back.
+pub enum FieldData {
+    F64(Vec<usize>, Vec<f64>),
+    I32(Vec<usize>, Vec<i32>),
+}
+
+/// The snapshots of a `particles.h5`: (group name, time, step), in the order written.
+/// The file is opened read-only and closed again, so a running simulation can be read.
+pub fn snapshot_index(path: &Path) -> Result<Vec<(String, f64, u64)>, CliError> {
+    let e = h5err(path);
+    let f = unlocked().open(path).map_err(&e)?;
+    let mut names = f.member_names().map_err(&e)?;
+    names.retain(|n| n.starts_with("snapshot_"));
+    names.sort();
+    let mut out = Vec::with_capacity(names.len());
+    for n in names {
+        let g = f.group(&n).map_err(&e)?;
+        let t: f64 = g.attr("time").and_then(|a| a.read_scalar()).map_err(&e)?;
+        let s: u64 = g.attr("step").and_then(|a| a.read_scalar()).map_err(&e)?;
+        out.push((n, t, s));
+    }
+    Ok(out)
+}
+
+/// Every dataset of snapshot group `name`: (field name, data).
+pub fn read_snapshot(path: &Path, name: &str) -> Result<Vec<(String, FieldData)>, CliError> {
+    let e = h5err(path);
+    let f = unlocked().open(path).map_err(&e)?;
+    let g = f.group(name).map_err(&e)?;
+    let mut out = Vec::new();
+    for n in g.member_names().map_err(&e)? {
+        let d = g.dataset(&n).map_err(&e)?;
+        let shape = d.shape();
+        let data = if d.dtype().map_err(&e)?.is::<i32>() {
+            FieldData::I32(shape, d.read_raw::<i32>().map_err(&e)?)
+        } else {
+            FieldData::F64(shape, d.read_raw::<f64>().map_err(&e)?)
+        };
+        out.push((n, data));
+    }
+    Ok(out)
 }

@@ -41,11 +41,13 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         Some(d) => PathBuf::from(d),
         None => PathBuf::from("runs").join(case.name.as_deref().unwrap_or("run")),
     });
-    simulate(&case, &out_dir, !a.quiet)
+    simulate(&case, &out_dir, !a.quiet, &mut || false)
 }
 
-/// Run a validated case into `out_dir`.
-pub fn simulate(case: &Case, out_dir: &Path, progress: bool) -> Result<(), CliError> {
+/// Run a validated case into `out_dir`. `stop` is asked after every step; when it returns
+/// true the run ends cleanly (last snapshot, summary with status "interrupted", files
+/// closed) and returns [`CliError::Interrupted`].
+pub fn simulate(case: &Case, out_dir: &Path, progress: bool, stop: &mut dyn FnMut() -> bool) -> Result<(), CliError> {
     let mut world = sphi_core::setup::build(case).map_err(|e| CliError::Case(e.to_string()))?;
     let mut out = RunOutput::create(out_dir, case)?;
     let end = case.time.end;
@@ -59,6 +61,7 @@ pub fn simulate(case: &Case, out_dir: &Path, progress: bool) -> Result<(), CliEr
     out.probe_row(world.time, &sample(&world))?;
     out.energy_row(&world)?;
     out.snapshot(&world)?;
+    let mut last_probe_step = world.step;
     let mut next_snap = snap_every;
     let mut next_probe = probe_every;
     let tty = progress && std::io::stderr().is_terminal();
@@ -79,11 +82,15 @@ pub fn simulate(case: &Case, out_dir: &Path, progress: bool) -> Result<(), CliEr
             break Ok(());
         }
         if let Err(e) = world.step() {
-            break Err(e);
+            break Err(CliError::Solver(e.to_string()));
+        }
+        if stop() {
+            break Err(CliError::Interrupted { time: world.time, dir: out_dir.display().to_string() });
         }
         if world.time + 1e-12 >= next_probe {
             out.probe_row(world.time, &sample(&world))?;
             out.energy_row(&world)?;
+            last_probe_step = world.step;
             next_probe += probe_every;
         }
         if world.time + 1e-12 >= next_snap {
@@ -104,6 +111,11 @@ pub fn simulate(case: &Case, out_dir: &Path, progress: bool) -> Result<(), CliEr
         b.finish_and_clear();
     }
     let wall = started.elapsed().as_secs_f64();
+    // the series end at the last state, however the run ended
+    if world.step != last_probe_step {
+        out.probe_row(world.time, &sample(&world))?;
+        out.energy_row(&world)?;
+    }
     match result {
         Ok(()) => {
             out.snapshot_if_new(&world)?;
@@ -122,8 +134,12 @@ pub fn simulate(case: &Case, out_dir: &Path, progress: bool) -> Result<(), CliEr
         }
         Err(e) => {
             out.snapshot_if_new(&world)?;
-            out.summary(case, &world, wall, fluid0, &format!("failed: {e}"))?;
-            Err(CliError::Solver(e.to_string()))
+            let status = match &e {
+                CliError::Interrupted { .. } => "interrupted".to_string(),
+                e => format!("failed: {e}"),
+            };
+            out.summary(case, &world, wall, fluid0, &status)?;
+            Err(e)
         }
     }
 }

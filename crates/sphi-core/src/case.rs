@@ -253,11 +253,14 @@ pub struct Pressure {
     /// δ of the Molteni–Colagrossi density diffusion (δ-SPH: 0.1; 0 = off)
     #[serde(default)]
     pub delta: f64,
+    /// diffusion acts on the departure from the hydrostatic state (Fourtakas et al. 2019)
+    #[serde(default = "yes")]
+    pub hydrostatic_diffusion: bool,
 }
 
 impl Default for Pressure {
     fn default() -> Self {
-        Pressure { model: d_pmodel(), diffusion: true, clamp_tension: false, delta: 0.0 }
+        Pressure { model: d_pmodel(), diffusion: true, clamp_tension: false, delta: 0.0, hydrostatic_diffusion: true }
     }
 }
 

@@ -17,6 +17,8 @@ struct Pair<const D: usize> {
     r: f64,
     kv: KernelValues,
     gphi: Vector<D>,
+    /// ∇_i w_ij
+    gw: Vector<D>,
     vol: f64,
 }
 
@@ -27,16 +29,36 @@ struct Ctx<'a, const D: usize> {
     table: &'a KernelTable,
     h: f64,
     inv_hd1: f64,
+    /// `sph.surface_fallback`: completeness below which a particle's pairs use ∇w
+    fallback: f64,
 }
 
+/// Width of the completeness ramp over which a pair's gradient blends from ∇φ_n to ∇w.
+const FALLBACK_RAMP: f64 = 0.05;
+
 impl<const D: usize> Ctx<'_, D> {
+    /// Weight θ of φ_n for particle i: 1 with a full support, 0 below the fallback
+    /// completeness, linear over [fallback, fallback + ramp].
     #[inline]
-    fn pair(&self, i: usize, j: usize, plain: bool) -> Pair<D> {
+    fn theta(&self, i: usize) -> f64 {
+        if self.fallback <= 0.0 {
+            return 1.0;
+        }
+        ((self.pt.completeness[i] - self.fallback) / FALLBACK_RAMP).clamp(0.0, 1.0)
+    }
+
+    /// The pair (i, j) with ∇φ_ij = ∇w + θ_ij (∇φ_n − ∇w), θ_ij = min(θ_i, θ_j): the same
+    /// gradient for (i, j) and (j, i), so the pair forces stay equal and opposite where
+    /// particles near the surface fall back to φ_0.
+    #[inline]
+    fn pair(&self, i: usize, j: usize) -> Pair<D> {
         let dx = self.per.displacement(&self.pt.pos[i], &self.pt.pos[j]);
         let r = dx.norm();
         let kv = self.table.eval(r / self.h);
-        let d = if plain { kv.dw } else { kv.dphi };
-        Pair { dx, r, kv, gphi: dx * (d * self.inv_hd1 / r), vol: self.pt.mass[j] / self.pt.rho[j] }
+        let theta = self.theta(i).min(self.theta(j));
+        let d = kv.dw + theta * (kv.dphi - kv.dw);
+        let s = self.inv_hd1 / r;
+        Pair { dx, r, kv, gphi: dx * (d * s), gw: dx * (kv.dw * s), vol: self.pt.mass[j] / self.pt.rho[j] }
     }
 }
 
@@ -46,7 +68,7 @@ pub fn continuity_and_pressure<const D: usize>(world: &mut World<D>) {
     let prm = &world.params;
     let nl = &world.neighbours;
     let pt = &world.particles;
-    let ctx = Ctx { pt, per: &world.periodic, table: &world.table, h: prm.h, inv_hd1: 1.0 / prm.h.powi(D as i32 + 1) };
+    let ctx = Ctx { pt, per: &world.periodic, table: &world.table, h: prm.h, inv_hd1: 1.0 / prm.h.powi(D as i32 + 1), fallback: prm.surface_fallback };
     let diffusion = prm.pressure == PressureModel::Equation && prm.pressure_diffusion && prm.alpha > 0.0;
     let r = &mut world.rates;
     r.drho
@@ -66,23 +88,26 @@ pub fn continuity_and_pressure<const D: usize>(world: &mut World<D>) {
             }
             let (rho_i, p_i, rs_i, ps_i) = (pt.rho[i], pt.p[i], pt.rho_s[i], pt.p_s[i]);
             let kap_i = 1.0 / prm.bulk_modulus(p_i);
-            let plain = pt.completeness[i] < prm.surface_fallback;
             let kaps_i = 1.0 / prm.bulk_modulus(ps_i);
             let mut s_div = 0.0;
             let mut s_grad = Matrix::<D>::zeros();
             let mut l_kp = 0.0;
             let mut l_rho = 0.0;
             let mut delta = 0.0;
+            // hydrostatic differences p^H_i − p^H_j = ρ0 g·r_ij and ρ^H_i − ρ^H_j = that / c²
+            // (Fourtakas et al. 2019): the diffusion sees only the departure from rest
+            let hydro = if prm.hydrostatic_diffusion { prm.rho0 } else { 0.0 };
             for &j in nl.of(i) {
                 let j = j as usize;
                 if pt.dry[j] {
                     continue;
                 }
-                let Pair { dx, r: rr, kv, gphi, vol } = ctx.pair(i, j, plain);
+                let Pair { dx, r: rr, kv, gphi, vol, .. } = ctx.pair(i, j);
                 let boundary = pt.kind[j].is_boundary();
                 if prm.density_diffusion > 0.0 && !boundary {
                     // Molteni & Colagrossi (2009): r_ji·∇_i w_ij = −r dw/dr
-                    delta += 2.0 * (pt.rho[j] - rho_i) * (-rr * kv.dw * ctx.inv_hd1) / (rr * rr) * vol;
+                    let drho_h = hydro * prm.gravity.dot(&dx) / (prm.c * prm.c);
+                    delta += 2.0 * (pt.rho[j] - rho_i + drho_h) * (-rr * kv.dw * ctx.inv_hd1) / (rr * rr) * vol;
                 }
                 // (5.21): ũ_j of a wall is the wall's own velocity; ∇u uses the no-slip ghost
                 let u_div = if boundary { pt.vel[j] } else { pt.vel_s[j] };
@@ -94,10 +119,15 @@ pub fn continuity_and_pressure<const D: usize>(world: &mut World<D>) {
                     let f = dx.dot(&gphi) / (rr * rr) * vol;
                     let kap_j = 1.0 / prm.bulk_modulus(pt.p[j]);
                     let kaps_j = 1.0 / prm.bulk_modulus(pt.p_s[j]);
-                    l_kp += 0.5 * ((kaps_i + kaps_j) * (p_i - pt.p[j]) + (kap_i + kap_j) * (ps_i - pt.p_s[j])) * f;
+                    let dp_h = hydro * prm.gravity.dot(&dx);
+                    // ρ^H difference from the same p^H difference: dρ/ρ = κ dp
+                    let drho_h = dp_h * 0.5 * (rho_i + pt.rho[j]) * 0.5 * (kap_i + kap_j);
+                    l_kp += 0.5
+                        * ((kaps_i + kaps_j) * (p_i - pt.p[j] - dp_h) + (kap_i + kap_j) * (ps_i - pt.p_s[j] - dp_h))
+                        * f;
                     l_rho += 0.5
-                        * ((1.0 / rs_i + 1.0 / pt.rho_s[j]) * (rho_i - pt.rho[j])
-                            + (1.0 / rho_i + 1.0 / pt.rho[j]) * (rs_i - pt.rho_s[j]))
+                        * ((1.0 / rs_i + 1.0 / pt.rho_s[j]) * (rho_i - pt.rho[j] - drho_h)
+                            + (1.0 / rho_i + 1.0 / pt.rho[j]) * (rs_i - pt.rho_s[j] - drho_h))
                         * f;
                 }
             }
@@ -129,7 +159,7 @@ pub fn momentum<const D: usize>(world: &mut World<D>) {
     let w0 = world.table.eval(0.0).w;
     let nl = &world.neighbours;
     let pt = &world.particles;
-    let ctx = Ctx { pt, per: &world.periodic, table: &world.table, h, inv_hd1 };
+    let ctx = Ctx { pt, per: &world.periodic, table: &world.table, h, inv_hd1, fallback: prm.surface_fallback };
     let av = prm.artificial_viscosity;
     let r = &mut world.rates;
     let sigma = &r.sigma;
@@ -140,14 +170,13 @@ pub fn momentum<const D: usize>(world: &mut World<D>) {
             return;
         }
         let (rho_i, p_i, rs_i) = (pt.rho[i], pt.p[i], pt.rho_s[i]);
-        let plain = pt.completeness[i] < prm.surface_fallback;
         let mut g = Vector::<D>::zeros();
         let mut ds = Vector::<D>::zeros();
         let mut a_av = Vector::<D>::zeros();
         let mut f_wall = Vector::<D>::zeros();
         for &j in nl.of(i) {
             let j = j as usize;
-            let Pair { dx, r: rr, kv, gphi, vol } = ctx.pair(i, j, plain);
+            let Pair { dx, r: rr, kv, gphi, gw, vol } = ctx.pair(i, j);
             if pt.dry[j] {
                 // a dry boundary particle only repels
                 f_wall += wall_force(&prm.wall, &dx, rr, &(pt.vel[i] - pt.vel[j]), pt.mass[i], pt.mass[j], kv.w / w0);
@@ -168,7 +197,7 @@ pub fn momentum<const D: usize>(world: &mut World<D>) {
                     // Monaghan (1992) with ∇w, which is monotone: always dissipative
                     let mu = h * vr / (rr * rr + 0.01 * h * h);
                     let pi = -av * prm.c * mu / (0.5 * (rho_i + rho_j));
-                    a_av -= dx * (kv.dw * inv_hd1 / rr) * (pt.mass[j] * pi);
+                    a_av -= gw * (pt.mass[j] * pi);
                 }
             }
             if pt.kind[j].is_boundary() {

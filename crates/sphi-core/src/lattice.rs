@@ -33,6 +33,7 @@ pub fn quiet_params<const D: usize>(dx: f64, h: f64, c: f64) -> Params<D> {
         pressure_diffusion: false,
         clamp_tension: false,
         density_diffusion: 0.0,
+        hydrostatic_diffusion: true,
         artificial_viscosity: 0.0,
         motion: Motion::Defiltered,
         surface_fallback: 0.0,

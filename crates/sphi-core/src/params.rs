@@ -112,6 +112,10 @@ pub struct Params<const D: usize> {
     /// δ of the Molteni–Colagrossi (2009) density diffusion δ h c Σ_j 2(ρ_j − ρ_i)
     /// (r_ji·∇_i w_ij)/r_ij² dΩ_j added to dρ/dt (0 = off; δ-SPH uses 0.1)
     pub density_diffusion: f64,
+    /// the diffusion terms (δ-SPH and the L terms of (5.30)) act on the departure from the
+    /// hydrostatic state ρ0 g·r (Fourtakas et al. 2019): exact zero on a column at rest,
+    /// also where the support is truncated (free surface, walls)
+    pub hydrostatic_diffusion: bool,
     /// use max(p, 0) in the pressure-gradient sum G(p|φ) (no tension: a free-surface
     /// stabiliser against the tensile instability; the pressure field itself is unchanged)
     pub clamp_tension: bool,

@@ -109,6 +109,7 @@ pub fn build(case: &Case) -> Result<World<2>, CaseError> {
         pressure_diffusion: case.pressure.diffusion,
         clamp_tension: case.pressure.clamp_tension,
         density_diffusion: case.pressure.delta,
+        hydrostatic_diffusion: case.pressure.hydrostatic_diffusion,
         artificial_viscosity: case.viscosity.artificial,
         motion: s.motion,
         surface_fallback: s.surface_fallback,

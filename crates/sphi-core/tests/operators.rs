@@ -227,3 +227,58 @@ fn boundary_particles_above_the_surface_are_dry() {
     }
     assert!(dry_above >= 4 && wet_below > 200, "{dry_above} {wet_below}");
 }
+
+/// A column at rest under gravity (linear EOS, hydrostatic p and ρ, free surface on top,
+/// truncated support at the bottom too): with `hydrostatic_diffusion` the δ-SPH term sees
+/// only the departure from the hydrostatic state and is zero to rounding at every
+/// particle, the truncated ones included; without it, the particles near the surface and
+/// the bottom get a spurious density change (Fourtakas et al. 2019).
+#[test]
+fn density_diffusion_leaves_a_column_at_rest_alone() {
+    let rate = |hydrostatic: bool| {
+        let h = smoothing_length(19.0, DX);
+        let mut prm = quiet_params(DX, h, 10.0);
+        prm.gravity = Vector::<2>::new(0.0, -9.81);
+        prm.density_diffusion = 0.1;
+        prm.hydrostatic_diffusion = hydrostatic;
+        let mut w = periodic_box(20, 20, DX, prm, table(&KernelSpec::QuinticSpline, 2, 0).unwrap(), [true, false]);
+        let top = 20.0 * DX;
+        for i in 0..w.particles.len() {
+            let p = 1000.0 * 9.81 * (top - w.particles.pos[i][1]);
+            w.particles.rho[i] = w.params.density_of(p);
+            w.particles.mass[i] = w.particles.rho[i] * DX * DX;
+        }
+        w.evaluate();
+        w.rates.drho.iter().fold(0.0f64, |m, d| m.max(d.abs()))
+    };
+    let (with, without) = (rate(true), rate(false));
+    // scale: δ h c |∇ρ| / h ≈ 0.1 c ρ0 g/c² ≈ 0.1 kg/m³/s; rounding of ρ ≈ 1000 is ~1e-13 of it
+    assert!(with < 1e-8, "corrected δ-SPH term on a column at rest: max |dρ/dt| = {with:e}");
+    assert!(without > 1e-2, "uncorrected δ-SPH term should be spurious at the surface: {without:e}");
+}
+
+/// With `sph.surface_fallback` the pair gradient blends ∇φ_n into ∇w by the smaller of the
+/// two particles' weights, so ∇φ_ij = −∇φ_ji and the pressure forces of a free blob (no
+/// gravity, no walls, random pressures) still sum to zero.
+#[test]
+fn surface_fallback_conserves_momentum() {
+    let h = smoothing_length(19.0, DX);
+    let mut prm = quiet_params(DX, h, 10.0);
+    prm.surface_fallback = 0.9;
+    let mut w = periodic_box(16, 16, DX, prm, table(&KernelSpec::QuinticSpline, 2, 1).unwrap(), [false, false]);
+    let mut rng = sphi_core::lattice::SplitMix(11);
+    for i in 0..w.particles.len() {
+        w.particles.rho[i] = 1000.0 * (1.0 + 0.01 * rng.next_f64());
+        w.particles.pos[i] += Vector::<2>::new(rng.next_f64(), rng.next_f64()) * (0.1 * DX);
+    }
+    w.evaluate();
+    let p = &w.particles;
+    let blended = (0..p.len()).filter(|&i| p.completeness[i] > 0.9 && p.completeness[i] < 0.95).count();
+    assert!(blended > 0, "no particle in the blending ramp: the test does not test it");
+    let (mut total, mut scale) = (Vector::<2>::zeros(), 0.0);
+    for i in 0..p.len() {
+        total += w.rates.acc[i] * p.mass[i];
+        scale += (w.rates.acc[i] * p.mass[i]).norm();
+    }
+    assert!(total.norm() < 1e-12 * scale, "net force {total:?} against Σ|f| = {scale:e}");
+}

@@ -194,6 +194,162 @@ fn cli(py: Python<'_>, argv: Vec<String>) -> i32 {
     py.detach(|| sphi_cli::run(argv))
 }
 
+pyo3::create_exception!(_sphi, CaseError, PyValueError, "A case file or value is invalid; the message names the key.");
+
+fn case_err(e: impl std::fmt::Display) -> PyErr {
+    CaseError::new_err(e.to_string())
+}
+
+/// Parse, apply `overrides` ("dotted.key=value") and validate a case; returns the case as
+/// complete TOML (every default written out). Raises CaseError naming the key.
+#[pyfunction]
+#[pyo3(signature = (text, overrides=Vec::new()))]
+fn case_normalize(text: &str, overrides: Vec<String>) -> PyResult<String> {
+    let case = sphi_core::case::Case::from_toml_str(text, &overrides).map_err(case_err)?;
+    Ok(case.to_toml())
+}
+
+fn to_toml_value(v: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
+    use pyo3::types::{PyBool, PyFloat, PyInt, PyList, PyString, PyTuple};
+    if v.is_instance_of::<PyBool>() {
+        return Ok(toml::Value::Boolean(v.extract()?));
+    }
+    if v.is_instance_of::<PyInt>() {
+        return Ok(toml::Value::Integer(v.extract()?));
+    }
+    if v.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(v.extract()?));
+    }
+    if v.is_instance_of::<PyString>() {
+        return Ok(toml::Value::String(v.extract()?));
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        let mut t = toml::Table::new();
+        for (k, x) in d.iter() {
+            let k: String = k.extract().map_err(|_| case_err(format!("`{key}`: keys must be strings")))?;
+            let sub = if key.is_empty() { k.clone() } else { format!("{key}.{k}") };
+            t.insert(k, to_toml_value(&x, &sub)?);
+        }
+        return Ok(toml::Value::Table(t));
+    }
+    if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
+        let mut a = Vec::new();
+        for (i, x) in v.try_iter()?.enumerate() {
+            a.push(to_toml_value(&x?, &format!("{key}.{i}"))?);
+        }
+        return Ok(toml::Value::Array(a));
+    }
+    // numpy scalars and other numbers
+    if let Ok(f) = v.extract::<f64>() {
+        return Ok(toml::Value::Float(f));
+    }
+    Err(case_err(format!("`{key}`: cannot put a {} into a case file", v.get_type().name()?)))
+}
+
+/// A case from a nested dict (the structure of the TOML file); returns complete TOML.
+#[pyfunction]
+fn case_from_dict(d: &Bound<'_, PyDict>) -> PyResult<String> {
+    let v = to_toml_value(d.as_any(), "")?;
+    let text = toml::to_string(&v).map_err(case_err)?;
+    case_normalize(&text, Vec::new())
+}
+
+/// A TOML value as a Python literal in TOML syntax (for `Case.set`).
+#[pyfunction]
+fn toml_literal(v: &Bound<'_, PyAny>) -> PyResult<String> {
+    let v = to_toml_value(v, "value")?;
+    Ok(v.to_string())
+}
+
+fn to_py<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        toml::Value::String(s) => s.into_pyobject(py)?.into_any(),
+        toml::Value::Integer(i) => i.into_pyobject(py)?.into_any(),
+        toml::Value::Float(f) => f.into_pyobject(py)?.into_any(),
+        toml::Value::Boolean(b) => pyo3::types::PyBool::new(py, *b).to_owned().into_any(),
+        toml::Value::Datetime(d) => d.to_string().into_pyobject(py)?.into_any(),
+        toml::Value::Array(a) => {
+            let l = pyo3::types::PyList::empty(py);
+            for x in a {
+                l.append(to_py(py, x)?)?;
+            }
+            l.into_any()
+        }
+        toml::Value::Table(t) => {
+            let d = PyDict::new(py);
+            for (k, x) in t {
+                d.set_item(k, to_py(py, x)?)?;
+            }
+            d.into_any()
+        }
+    })
+}
+
+/// A TOML document as nested dicts and lists.
+#[pyfunction]
+fn toml_to_dict<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
+    let t: toml::Table = text.parse().map_err(case_err)?;
+    to_py(py, &toml::Value::Table(t))
+}
+
+/// Run a case (complete TOML) into `out`. The GIL is released while the solver runs; every
+/// 0.1 s of wall time the thread takes it back to let Python handle signals, so Ctrl-C ends
+/// the run cleanly (last snapshot and summary written, files closed) and then raises
+/// KeyboardInterrupt. Solver failures raise RuntimeError (the results so far stay on disk).
+#[pyfunction]
+#[pyo3(signature = (text, out, progress=true))]
+fn run_case(py: Python<'_>, text: &str, out: &str, progress: bool) -> PyResult<()> {
+    let case = sphi_core::case::Case::from_toml_str(text, &[]).map_err(case_err)?;
+    let mut pending: Option<PyErr> = None;
+    let result = py.detach(|| {
+        let mut last = std::time::Instant::now();
+        let mut stop = || {
+            if last.elapsed().as_secs_f64() < 0.1 {
+                return false;
+            }
+            last = std::time::Instant::now();
+            Python::attach(|py| match py.check_signals() {
+                Ok(()) => false,
+                Err(e) => {
+                    pending = Some(e);
+                    true
+                }
+            })
+        };
+        sphi_cli::run_cmd::simulate(&case, std::path::Path::new(out), progress, &mut stop)
+    });
+    match result {
+        Ok(()) => Ok(()),
+        Err(sphi_cli::CliError::Interrupted { .. }) => {
+            Err(pending.unwrap_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("interrupted")))
+        }
+        Err(sphi_cli::CliError::Case(m)) => Err(case_err(m)),
+        Err(e) => Err(pyo3::exceptions::PyRuntimeError::new_err(e.to_string())),
+    }
+}
+
+/// The snapshots of a particles.h5: list of (group, time, step).
+#[pyfunction]
+fn snapshot_index(path: &str) -> PyResult<Vec<(String, f64, u64)>> {
+    sphi_cli::output::snapshot_index(std::path::Path::new(path)).map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))
+}
+
+/// One snapshot's fields as numpy arrays.
+#[pyfunction]
+fn read_snapshot<'py>(py: Python<'py>, path: &str, group: &str) -> PyResult<Bound<'py, PyDict>> {
+    use sphi_cli::output::FieldData;
+    let fields = sphi_cli::output::read_snapshot(std::path::Path::new(path), group)
+        .map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))?;
+    let d = PyDict::new(py);
+    for (name, data) in fields {
+        match data {
+            FieldData::F64(shape, v) => d.set_item(name, numpy::ndarray::Array::from_shape_vec(shape, v).map_err(err)?.into_pyarray(py))?,
+            FieldData::I32(shape, v) => d.set_item(name, numpy::ndarray::Array::from_shape_vec(shape, v).map_err(err)?.into_pyarray(py))?,
+        }
+    }
+    Ok(d)
+}
+
 #[pymodule]
 fn _sphi(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", sphi_core::VERSION)?;
@@ -203,5 +359,17 @@ fn _sphi(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(filter_spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(cli, m)?)?;
     m.add_class::<PyFilter>()?;
+    m.add("CaseError", m.py().get_type::<CaseError>())?;
+    for f in [
+        wrap_pyfunction!(case_normalize, m)?,
+        wrap_pyfunction!(case_from_dict, m)?,
+        wrap_pyfunction!(toml_literal, m)?,
+        wrap_pyfunction!(toml_to_dict, m)?,
+        wrap_pyfunction!(run_case, m)?,
+        wrap_pyfunction!(snapshot_index, m)?,
+        wrap_pyfunction!(read_snapshot, m)?,
+    ] {
+        m.add_function(f)?;
+    }
     Ok(())
 }

@@ -1,5 +1,13 @@
 """sphi — SPH-i, de-filtered smoothed particle hydrodynamics, from Python.
 
+Run a case and read its results::
+
+    >>> import sphi
+    >>> r = sphi.run("cases/hydrostatic.toml", overrides={"time.end": 0.05})   # doctest: +SKIP
+    >>> r.probes["P"][-1]                                                       # doctest: +SKIP
+    >>> case = sphi.Case.from_toml("cases/hydrostatic.toml").set("sph.order", 1)  # doctest: +SKIP
+    >>> sphi.load("runs/hydrostatic").snapshot(-1)["pressure"]                   # doctest: +SKIP
+
 Filters (thesis ch. 3)::
 
     >>> import sphi, numpy as np
@@ -13,8 +21,10 @@ Filters (thesis ch. 3)::
 
 from ._sphi import KERNELS, Filter, __version__, filter_spectrum
 from ._sphi import filter_moments as _filter_moments
+from ._case import Case, CaseError
+from ._result import Result, load, run
 
-__all__ = ["Filter", "filter_moments", "filter_spectrum", "KERNELS", "__version__"]
+__all__ = ["Case", "CaseError", "Result", "run", "load", "Filter", "filter_moments", "filter_spectrum", "KERNELS", "__version__"]
 
 def filter_moments(kernel="rational", p=None, order=4, dim=2, deconvolution="exact", cutoff=None):
     """Moments of the exact and approximate deconvolution filters (thesis Fig 3.7).

@@ -1,0 +1,149 @@
+"""The Python API: Case, run, load, plot, errors and Ctrl-C (issue 7)."""
+
+import json
+import os
+import runpy
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import sphi
+import sphi.plot
+
+ROOT = Path(__file__).resolve().parent.parent
+CASE = ROOT / "cases" / "hydrostatic.toml"
+RHO_G_H = 1000.0 * 9.81 * 0.3  # bottom pressure of the 0.3 m column
+
+
+def small(end=0.02):
+    """The hydrostatic tank, started from the hydrostatic state, for a few steps."""
+    return sphi.Case.from_toml(CASE).set("time.end", end).set("fluid.0.initial_pressure", "hydrostatic")
+
+
+def test_case_round_trips_and_names_bad_keys():
+    c = sphi.Case.from_toml(CASE)
+    assert c.name == "hydrostatic"
+    assert c["particles.spacing"] == 0.01 and c["fluid.0.max"] == [1.0, 0.3]
+    c.set("sph.order", 1).set("probe.0.at", [0.5, 0.1])
+    assert c["sph.order"] == 1 and c["probe.0.at"] == [0.5, 0.1]
+    again = sphi.Case.from_dict(c.to_dict())
+    assert again.to_toml() == c.to_toml()
+    with pytest.raises(sphi.CaseError, match="ordr"):
+        c.set("sph.ordr", 1)
+    with pytest.raises(sphi.CaseError, match="particles.spacing"):
+        c.set("particles.spacing", -0.01)
+    with pytest.raises(sphi.CaseError, match="time.end"):
+        c.set("time.end", float("nan"))
+    # a failed set leaves the case as it was
+    assert c["particles.spacing"] == 0.01
+    with pytest.raises(sphi.CaseError):
+        sphi.Case.from_str("[domain\nmin = [0, 0]")
+    assert issubclass(sphi.CaseError, ValueError)
+
+
+def test_run_and_load_give_numpy_results(tmp_path):
+    out = tmp_path / "run"
+    r = sphi.run(small(), out=out, progress=False)
+    probes, energy = r.probes, r.energy
+    t, p = np.asarray(probes["time"]), np.asarray(probes["P"])
+    assert t[0] == 0.0 and t[-1] >= 0.02 - 1e-9
+    # the probe at y = 0.06 m of a column at rest reads ρ0 g (h0 − y) within a few %
+    assert abs(p[-1] / 2354.4 - 1) < 0.05, p[-1]
+    assert np.all(np.asarray(energy["kinetic"]) >= 0)
+    assert r.summary["status"] == "completed"
+    again = sphi.load(out)
+    assert len(again) == len(r) >= 2
+    assert np.allclose(again.times, r.times)
+    s = again.snapshot(-1)
+    n = len(s["kind"])
+    assert s["position"].shape == (n, 2) and s["velocity"].shape == (n, 2)
+    assert s["kind"].dtype.kind == "i" and (s["kind"] == 0).sum() == 3000
+    fluid = s["kind"] == 0
+    # hydrostatic: the deepest fluid carries about ρ0 g h0
+    assert 0.9 * RHO_G_H < s["pressure"][fluid].max() < 1.1 * RHO_G_H
+    times = [snap["time"] for snap in again.snapshots()]
+    assert times == list(again.times)
+    assert again.case["time.end"] == 0.02
+
+
+def test_run_accepts_a_path_and_overrides(tmp_path):
+    r = sphi.run(str(CASE), out=tmp_path / "o", overrides={"time.end": 0.005}, progress=False)
+    assert r.summary["simulated_time"] >= 0.005 - 1e-9
+    with pytest.raises(sphi.CaseError, match="bogus"):
+        sphi.run(CASE, out=tmp_path / "bad", overrides={"bogus.key": 1})
+
+
+def test_load_reads_a_cli_run(tmp_path, sphi_cmd):
+    out = tmp_path / "cli"
+    res = subprocess.run(sphi_cmd + [str(CASE), "--set", "time.end=0.005", "--out", str(out), "--quiet"],
+                         capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    r = sphi.load(out)
+    assert r.summary["status"] == "completed" and len(r) >= 2
+    assert r.snapshot(0)["time"] == 0.0
+    with pytest.raises(FileNotFoundError):
+        sphi.load(tmp_path / "nothing")
+
+
+def test_ctrl_c_stops_cleanly(tmp_path):
+    """SIGINT to a Python process running sphi.run: KeyboardInterrupt, and the run's files
+    are complete and loadable with status 'interrupted'."""
+    out = tmp_path / "int"
+    script = textwrap.dedent(f"""
+        import sphi
+        c = sphi.Case.from_toml({str(CASE)!r}).set("time.end", 100.0).set("output.snapshot_every", 0.001)
+        try:
+            sphi.run(c, out={str(out)!r}, progress=False)
+        except KeyboardInterrupt:
+            print("KeyboardInterrupt raised")
+            raise SystemExit(130)
+        print("finished without interruption")
+    """)
+    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # wait until the run has written a few snapshots
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        s = out / "summary.json"
+        if s.exists() and json.loads(s.read_text())["steps"] > 20:
+            break
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, (stdout, stderr)
+    assert "KeyboardInterrupt raised" in stdout
+    r = sphi.load(out)
+    assert r.summary["status"] == "interrupted"
+    last = r.snapshot(-1)
+    assert last["step"] == r.summary["steps"] and last["time"] > 0
+    # the series end at the interrupted state
+    assert len(r.probes["time"]) >= 2 and abs(r.probes["time"][-1] - last["time"]) < 1e-12
+
+
+def test_plot_helpers(tmp_path):
+    mpl = pytest.importorskip("matplotlib")
+    mpl.use("Agg")
+    r = sphi.run(small(0.005), out=tmp_path / "p", progress=False)
+
+    ax = sphi.plot.probe(r, "P", reference=([0, 0.005], [2354.4, 2354.4]))
+    assert len(ax.lines) == 2
+    ax = sphi.plot.energy(r, which=("kinetic", "potential"))
+    assert len(ax.lines) == 2
+    ax = sphi.plot.snapshot(r, -1, field="velocity")
+    assert len(ax.collections) == 2  # boundaries + fluid
+    png = tmp_path / "s.png"
+    ax.figure.savefig(png)
+    assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_hydrostatic_example_runs(tmp_path):
+    pytest.importorskip("matplotlib")
+    mod = runpy.run_path(str(ROOT / "examples" / "hydrostatic.py"))
+    result, png = mod["main"](0.01, str(tmp_path / "ex"))
+    assert result.summary["status"] == "completed"
+    assert png.read_bytes()[:4] == b"\x89PNG" and png.stat().st_size > 10_000
