@@ -33,8 +33,36 @@ pub enum Command {
 }
 
 /// Run the CLI on `args` (including the program name); returns the process exit code.
-/// Errors are printed as one line on stderr, never a panic.
+/// Errors are printed as one line on stderr, never a panic. SIGINT and SIGTERM end a run
+/// cleanly after the current step (last snapshot, series and summary written, files
+/// closed; exit code 130); a second signal ends the process at once.
 pub fn run<I, T>(args: I) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::Arc;
+    let flag = Arc::new(AtomicBool::new(false));
+    let mut registered = false;
+    // the handlers go in when a time loop first asks (other commands keep the default
+    // action); a second signal while the first is being handled ends the process at once
+    let mut stop = move || {
+        if !registered {
+            registered = true;
+            for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+                // if registration fails the default action remains: still stops, less tidily
+                let _ = signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(&flag));
+                let _ = signal_hook::flag::register(sig, Arc::clone(&flag));
+            }
+        }
+        flag.load(Ordering::Relaxed)
+    };
+    run_with(args, &mut stop)
+}
+
+/// [`run`] with a caller's stop rule instead of the signal handlers.
+pub fn run_with<I, T>(args: I, stop: &mut dyn FnMut() -> bool) -> i32
 where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
@@ -49,11 +77,15 @@ where
     };
     let result = match (cli.command, cli.run) {
         (Some(Command::Filter(a)), _) => filter_cmd::run(&a),
-        (Some(Command::Run(a)), _) | (None, Some(a)) => run_cmd::run(&a),
+        (Some(Command::Run(a)), _) | (None, Some(a)) => run_cmd::run(&a, stop),
         (None, None) => Err(CliError::Usage("give a case file (sphi CASE.toml) or a command; see sphi --help".into())),
     };
     match result {
         Ok(()) => 0,
+        Err(e @ CliError::Interrupted { .. }) => {
+            eprintln!("sphi: {e}");
+            130
+        }
         Err(e) => {
             eprintln!("sphi: error: {e}");
             1

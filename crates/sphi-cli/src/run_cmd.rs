@@ -35,13 +35,13 @@ pub fn load_case(path: &Path, overrides: &[String]) -> Result<Case, CliError> {
     Ok(case)
 }
 
-pub fn run(a: &RunArgs) -> Result<(), CliError> {
+pub fn run(a: &RunArgs, stop: &mut dyn FnMut() -> bool) -> Result<(), CliError> {
     let case = load_case(&a.case, &a.set)?;
     let out_dir = a.out.clone().unwrap_or_else(|| match &case.output.dir {
         Some(d) => PathBuf::from(d),
         None => PathBuf::from("runs").join(case.name.as_deref().unwrap_or("run")),
     });
-    simulate(&case, &out_dir, !a.quiet, &mut || false)
+    simulate(&case, &out_dir, !a.quiet, stop)
 }
 
 /// Run a validated case into `out_dir`. `stop` is asked after every step; when it returns

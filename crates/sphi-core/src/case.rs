@@ -209,6 +209,9 @@ pub struct Sph {
     /// particles with kernel completeness Σ w dΩ below this use φ_0 = w (0 = never)
     #[serde(default)]
     pub surface_fallback: f64,
+    /// divide ∇w and ∇φ_n by their moments on the initial lattice (linear fields exact)
+    #[serde(default)]
+    pub lattice_correction: bool,
 }
 
 impl Default for Sph {
@@ -224,6 +227,7 @@ impl Default for Sph {
             neighbour_search: Default::default(),
             motion: d_motion(),
             surface_fallback: 0.0,
+            lattice_correction: false,
         }
     }
 }
@@ -277,6 +281,10 @@ pub struct Viscosity {
     /// Monaghan's artificial viscosity α_Π (0 = off)
     #[serde(default)]
     pub artificial: f64,
+    /// artificial viscosity on receding pairs too (a linear viscosity ν ≈ α_Π h c/8 that
+    /// damps the grid-scale velocity modes the two-pass D(μ,σ|φ) cannot see)
+    #[serde(default)]
+    pub artificial_all_pairs: bool,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

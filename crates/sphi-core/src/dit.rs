@@ -193,8 +193,9 @@ pub fn momentum<const D: usize>(world: &mut World<D>) {
             let du = pt.vel[i] - pt.vel[j];
             if av > 0.0 {
                 let vr = du.dot(&dx);
-                if vr < 0.0 {
-                    // Monaghan (1992) with ∇w, which is monotone: always dissipative
+                if vr < 0.0 || prm.artificial_all_pairs {
+                    // Monaghan (1992) with ∇w, which is monotone: always dissipative (Π ∝ −u_ij·r_ij,
+                    // so receding pairs lose energy too when they are included)
                     let mu = h * vr / (rr * rr + 0.01 * h * h);
                     let pi = -av * prm.c * mu / (0.5 * (rho_i + rho_j));
                     a_av -= gw * (pt.mass[j] * pi);

@@ -50,6 +50,40 @@ impl KernelTable {
         KernelTable { support, inv_dq: PER_UNIT_Q, table }
     }
 
+    /// The lattice moments β = Σ_j dΩ_j ∂_x f(r_i − r_j) (x_j − x_i) of ∇w and ∇φ_n on the
+    /// 2D square lattice of spacing Δx = h/`h_over_dx` (1 in the continuum): a discrete
+    /// gradient of a linear field on that lattice is β times the exact one.
+    pub fn lattice_beta(&self, h_over_dx: f64) -> (f64, f64) {
+        let h = h_over_dx; // in units of Δx
+        let reach = (self.support * h).ceil() as i32 + 1;
+        let (mut bw, mut bphi) = (0.0, 0.0);
+        for i in -reach..=reach {
+            for j in -reach..=reach {
+                let (x, y) = (i as f64, j as f64);
+                let r = x.hypot(y);
+                if r == 0.0 {
+                    continue;
+                }
+                let kv = self.eval(r / h);
+                // ∇_i f(r_i − r_j) at r_i = 0, r_j = (x, y): f'(r) (−x/r), times (x_j − x_i) = x
+                bw += kv.dw / h.powi(3) * (-x / r) * x;
+                bphi += kv.dphi / h.powi(3) * (-x / r) * x;
+            }
+        }
+        (bw, bphi)
+    }
+
+    /// Divide the tabulated ∇w by `bw` and ∇φ_n by `bphi` (the lattice correction: the
+    /// discrete gradients become exact for linear fields on the initial lattice).
+    pub fn renormalise(&mut self, bw: f64, bphi: f64) {
+        for pair in &mut self.table {
+            for v in pair {
+                v.dw /= bw;
+                v.dphi /= bphi;
+            }
+        }
+    }
+
     /// Support radius in units of h.
     pub fn support(&self) -> f64 {
         self.support

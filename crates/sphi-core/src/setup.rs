@@ -88,7 +88,12 @@ pub fn build(case: &Case) -> Result<World<2>, CaseError> {
     }
     let w = ConvolutionFilter::new(kernel, 2).map_err(|e| invalid("sph.kernel", e.to_string()))?;
     let phi = DeconvolutionFilter::new(w, s.order, s.deconvolution).map_err(|e| invalid("sph.order", e.to_string()))?;
-    let table = KernelTable::new(&phi);
+    let mut table = KernelTable::new(&phi);
+    if s.lattice_correction {
+        // docs/THEORY.md, "Lattice correction"
+        let (bw, bphi) = table.lattice_beta(h / dx);
+        table.renormalise(bw, bphi);
+    }
     let support = table.support() * h;
     let c = case.sound_speed();
     let ph = &case.physics;
@@ -111,6 +116,7 @@ pub fn build(case: &Case) -> Result<World<2>, CaseError> {
         density_diffusion: case.pressure.delta,
         hydrostatic_diffusion: case.pressure.hydrostatic_diffusion,
         artificial_viscosity: case.viscosity.artificial,
+        artificial_all_pairs: case.viscosity.artificial_all_pairs,
         motion: s.motion,
         surface_fallback: s.surface_fallback,
         wall: WallParams {

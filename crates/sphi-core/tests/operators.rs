@@ -282,3 +282,26 @@ fn surface_fallback_conserves_momentum() {
     }
     assert!(total.norm() < 1e-12 * scale, "net force {total:?} against Σ|f| = {scale:e}");
 }
+
+/// `sph.lattice_correction`: with ∇φ_n divided by its lattice moment, G(p|φ_1) of a linear
+/// pressure is exact on the lattice even at N_n = 19, where the uncorrected quintic-spline
+/// ∇φ_1 is 1.6% short (β − 1 = −1.58e-2, docs/THEORY.md).
+#[test]
+fn lattice_correction_makes_linear_gradients_exact() {
+    let h = smoothing_length(19.0, DX);
+    let mut t = table(&KernelSpec::QuinticSpline, 2, 1).unwrap();
+    let (bw, bphi) = t.lattice_beta(h / DX);
+    assert!((bphi - 1.0).abs() > 1e-2, "β(φ_1) = {bphi}: nothing to correct");
+    t.renormalise(bw, bphi);
+    let mut w = periodic_box(N, N, DX, quiet_params(DX, h, 10.0), t, [false, false]);
+    w.params.pressure = PressureModel::Equation;
+    let b = Vector::<2>::new(-200.0, 450.0);
+    for i in 0..w.particles.len() {
+        w.particles.p[i] = 10.0 + b.dot(&w.particles.pos[i]);
+    }
+    w.evaluate();
+    for &i in &interior(&w) {
+        let g = -w.rates.acc[i] * w.particles.rho[i];
+        assert!((g - b).norm() < 1e-9 * b.norm(), "particle {i}: G = {g:?} vs {b:?}");
+    }
+}

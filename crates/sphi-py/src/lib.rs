@@ -188,7 +188,8 @@ impl PyFilter {
 }
 
 /// Run the `sphi` command line with the given arguments (argv[0] included); returns the
-/// exit code. The GIL is released while it runs.
+/// exit code. The GIL is released while it runs; SIGINT/SIGTERM end a run as in the binary
+/// (this is the `sphi` console script's entry point).
 #[pyfunction]
 fn cli(py: Python<'_>, argv: Vec<String>) -> i32 {
     py.detach(|| sphi_cli::run(argv))

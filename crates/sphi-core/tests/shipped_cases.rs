@@ -1,0 +1,31 @@
+//! The documented example (docs/CASES.md) and every shipped case parse and validate, so the
+//! documentation cannot drift from the case format.
+
+use sphi_core::case::Case;
+
+#[test]
+fn cases_md_example_is_a_valid_case() {
+    let md = include_str!("../../../docs/CASES.md");
+    let start = md.find("```toml\n").expect("a ```toml block in CASES.md") + "```toml\n".len();
+    let end = start + md[start..].find("```").unwrap();
+    let case = Case::from_toml_str(&md[start..end], &[]).unwrap_or_else(|e| panic!("CASES.md example: {e}"));
+    // it is the shipped hydrostatic case
+    let shipped = Case::from_toml_str(include_str!("../../../cases/hydrostatic.toml"), &[]).unwrap();
+    assert_eq!(case, shipped, "docs/CASES.md example differs from cases/hydrostatic.toml");
+}
+
+#[test]
+fn every_shipped_case_builds() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../cases");
+    let mut n = 0;
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            let text = std::fs::read_to_string(&p).unwrap();
+            let case = Case::from_toml_str(&text, &[]).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            sphi_core::setup::build(&case).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            n += 1;
+        }
+    }
+    assert!(n >= 1);
+}
