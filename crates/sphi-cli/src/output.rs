@@ -90,7 +90,7 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<(), CliError> {
 impl RunOutput {
     pub fn create(dir: &Path, case: &sphi_core::case::Case) -> Result<Self, CliError> {
         use std::io::Write;
-        std::fs::create_dir_all(dir).map_err(io_err(dir))?;
+        std::fs::create_dir_all(dir).map_err(|e| CliError::Io(format!("cannot create the output directory {} (--out): {e}", dir.display())))?;
         write_atomic(&dir.join("case.toml"), &case.to_toml())?;
         let h5path = dir.join("particles.h5");
         let e = h5err(&h5path);

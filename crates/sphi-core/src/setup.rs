@@ -15,6 +15,9 @@ use std::collections::HashSet;
 /// h = 1.41 Δx, as DualSPHysics' default (coefh = 1 in 2D).
 pub const DEFAULT_NEIGHBOURS: f64 = 25.0;
 
+/// Most particles a case may ask for (about 10 GB of state).
+pub const MAX_PARTICLES: usize = 20_000_000;
+
 fn invalid(key: &str, msg: String) -> CaseError {
     CaseError::Invalid { key: key.to_string(), msg }
 }
@@ -150,6 +153,14 @@ pub fn build(case: &Case) -> Result<World<2>, CaseError> {
             (k, Polyline { pts: wl.points.iter().map(|p| Vector::<2>::new(p[0], p[1])).collect(), side }, layers as f64 * dx)
         })
         .collect();
+    // count before allocating: a mistyped spacing must be an error, not an out-of-memory abort
+    let fluid_estimate: f64 = case.fluid.iter().map(|f| ((f.max[0] - f.min[0]) / dx + 1.0) * ((f.max[1] - f.min[1]) / dx + 1.0)).sum();
+    if !(fluid_estimate <= MAX_PARTICLES as f64) {
+        return Err(invalid(
+            "particles.spacing",
+            format!("{dx} m makes about {fluid_estimate:.3e} fluid particles (limit {MAX_PARTICLES})"),
+        ));
+    }
     let mut p = Particles::<2>::default();
     let g = ph.gravity[1].abs();
     for (b, f) in case.fluid.iter().enumerate() {
@@ -196,7 +207,7 @@ pub fn build(case: &Case) -> Result<World<2>, CaseError> {
         let i1 = ((xmax + thick - lo[0]) / dx).ceil() as i64 + 1;
         let j0 = ((ymin - thick - lo[1]) / dx).floor() as i64 - 1;
         let j1 = ((ymax + thick - lo[1]) / dx).ceil() as i64 + 1;
-        if (i1 - i0) * (j1 - j0) > 50_000_000 {
+        if (i1 - i0) as f64 * (j1 - j0) as f64 > MAX_PARTICLES as f64 {
             return Err(invalid(&format!("wall[{k}]"), "wall bounding box too large for the spacing".into()));
         }
         for j in j0..=j1 {
