@@ -35,9 +35,16 @@ def report(run: Path) -> str:
         mean = sum(late) / len(late)
         std = math.sqrt(sum((v - mean) ** 2 for v in late) / len(late))
         lines.append(f"- probe P over 10-15 s: mean {mean:.1f} Pa ({100 * (mean / EXACT - 1):+.2f}% of {EXACT}), "
-                     f"std {std:.1f} Pa ({100 * std / mean:.2f}% of the mean)")
+                     f"std {std:.2f} Pa ({100 * std / mean:.3f}% of the mean)")
     else:
         lines.append("- probe P: the run did not reach 10 s")
+    end = p[-1][0] if p else 0.0
+    tail = [v for t, v in p if end - 2.0 <= t <= end and math.isfinite(v)]
+    if tail and end >= 3.0:
+        mean = sum(tail) / len(tail)
+        std = math.sqrt(sum((v - mean) ** 2 for v in tail) / len(tail))
+        lines.append(f"- probe P over the last 2 s ({end - 2:.1f}-{end:.1f} s): mean {mean:.1f} Pa "
+                     f"({100 * (mean / EXACT - 1):+.2f}%), std {std:.2f} Pa ({100 * std / mean:.3f}%)")
     marks = []
     for t0 in (0.5, 1, 2, 5, 10, 15):
         near = [v for t, v in ke if abs(t - t0) < 0.006]
