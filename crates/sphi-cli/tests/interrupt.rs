@@ -54,7 +54,7 @@ fn read_series(path: &Path) -> Vec<Vec<f64>> {
 #[test]
 fn sigint_ends_the_run_cleanly() {
     let out = std::env::temp_dir().join(format!("sphi-test-sigint-{}", std::process::id()));
-    let mut child = start(&out);
+    let child = start(&out);
     wait_for_snapshots(&out, 3);
     signal(&child, "-INT");
     let res = child.wait_with_output().unwrap();

@@ -203,13 +203,15 @@ pub fn build(case: &Case) -> Result<World<2>, CaseError> {
             ymin = ymin.min(q[1]);
             ymax = ymax.max(q[1]);
         }
-        let i0 = ((xmin - thick - lo[0]) / dx).floor() as i64 - 1;
-        let i1 = ((xmax + thick - lo[0]) / dx).ceil() as i64 + 1;
-        let j0 = ((ymin - thick - lo[1]) / dx).floor() as i64 - 1;
-        let j1 = ((ymax + thick - lo[1]) / dx).ceil() as i64 + 1;
-        if (i1 - i0) as f64 * (j1 - j0) as f64 > MAX_PARTICLES as f64 {
-            return Err(invalid(&format!("wall[{k}]"), "wall bounding box too large for the spacing".into()));
+        // the lattice box in f64 first: far-away points (1e308) must be an error, not an
+        // integer overflow
+        let (fi0, fi1) = (((xmin - thick - lo[0]) / dx).floor() - 1.0, ((xmax + thick - lo[0]) / dx).ceil() + 1.0);
+        let (fj0, fj1) = (((ymin - thick - lo[1]) / dx).floor() - 1.0, ((ymax + thick - lo[1]) / dx).ceil() + 1.0);
+        let cells = (fi1 - fi0 + 1.0) * (fj1 - fj0 + 1.0);
+        if !(cells <= MAX_PARTICLES as f64) {
+            return Err(invalid(&format!("wall[{k}].points"), "the wall's extent is too large for the spacing".into()));
         }
+        let (i0, i1, j0, j1) = (fi0 as i64, fi1 as i64, fj0 as i64, fj1 as i64);
         for j in j0..=j1 {
             for i in i0..=i1 {
                 let x = lattice(i, j);

@@ -96,13 +96,23 @@ fn apply(text: &str, edits: &[Edit]) -> String {
     String::from_utf8_lossy(&b).into_owned()
 }
 
+/// A fixed seed (the fast suite must not be flaky) unless FUZZ_SEED=random or a number.
+fn seed() -> proptest::test_runner::RngSeed {
+    use proptest::test_runner::RngSeed;
+    match std::env::var("FUZZ_SEED").as_deref() {
+        Ok("random") => RngSeed::Random,
+        Ok(s) => s.parse().map(RngSeed::Fixed).unwrap_or(RngSeed::Fixed(0x5eed)),
+        Err(_) => RngSeed::Fixed(0x5eed),
+    }
+}
+
 /// 2,000 unless PROPTEST_CASES says otherwise.
 fn cases() -> u32 {
     std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(2000)
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: cases(), failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(), failure_persistence: None, rng_seed: seed(), ..ProptestConfig::default() })]
 
     #[test]
     fn mutated_cases_never_panic(edits in proptest::collection::vec(edit(), 1..6)) {
