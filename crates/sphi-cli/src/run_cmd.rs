@@ -41,7 +41,11 @@ pub fn run(a: &RunArgs, stop: &mut dyn FnMut() -> bool) -> Result<(), CliError> 
         Some(d) => PathBuf::from(d),
         None => PathBuf::from("runs").join(case.name.as_deref().unwrap_or("run")),
     });
-    simulate(&case, &out_dir, !a.quiet, stop)
+    // set-up errors (geometry) name the case file like parse errors do
+    simulate(&case, &out_dir, !a.quiet, stop).map_err(|e| match e {
+        CliError::Case(m) => CliError::Case(format!("{}: {m}", a.case.display())),
+        e => e,
+    })
 }
 
 /// Run a validated case into `out_dir`. `stop` is asked after every step; when it returns

@@ -35,6 +35,8 @@ fn every_bad_input_gives_its_error() {
         let text = std::fs::read_to_string(&f).unwrap();
         let expect = text.lines().next().and_then(|l| l.strip_prefix("# expect: ")).unwrap_or_else(|| panic!("{}: no `# expect:` line", f.display()));
         check(&[f.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"], expect, &f.display().to_string());
+        // and it names the case file, for parse and set-up errors alike
+        check(&[f.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"], f.to_str().unwrap(), &f.display().to_string());
         n += 1;
     }
     assert!(n >= 25, "only {n} bad inputs");
