@@ -93,7 +93,7 @@ pub fn build(case: &Case) -> Result<World<2>, CaseError> {
     let phi = DeconvolutionFilter::new(w, s.order, s.deconvolution).map_err(|e| invalid("sph.order", e.to_string()))?;
     let mut table = KernelTable::new(&phi);
     if s.lattice_correction {
-        // docs/THEORY.md, "Lattice correction"
+        // docs/THEORY.md, "The hydrostatic tank", item 4
         let (bw, bphi) = table.lattice_beta(h / dx);
         table.renormalise(bw, bphi);
     }
