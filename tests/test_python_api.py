@@ -147,3 +147,22 @@ def test_hydrostatic_example_runs(tmp_path):
     result, png = mod["main"](0.01, str(tmp_path / "ex"))
     assert result.summary["status"] == "completed"
     assert png.read_bytes()[:4] == b"\x89PNG" and png.stat().st_size > 10_000
+
+
+def test_resume_continues_a_run_bit_identically(tmp_path):
+    case = small(0.01).set("output.probe_every", 0.0007).set("output.snapshot_every", 0.0035)
+    full = sphi.run(case, out=tmp_path / "full", overrides={"time.end": 0.02}, progress=False)
+    half = sphi.run(case, out=tmp_path / "half", progress=False)
+    assert half.summary["simulated_time"] < 0.0101
+    again = sphi.run(resume=tmp_path / "half", overrides={"time.end": 0.02}, progress=False)
+    assert again.summary["status"] == "completed"
+    assert again.summary["steps"] == full.summary["steps"]
+    assert (tmp_path / "half" / "probes.csv").read_text() == (tmp_path / "full" / "probes.csv").read_text()
+    assert len(again) == len(full)
+    a, b = full.snapshot(-1), again.snapshot(-1)
+    for k in ("position", "velocity", "pressure", "density"):
+        assert np.array_equal(a[k], b[k]), k
+    with pytest.raises(FileNotFoundError, match="checkpoint"):
+        sphi.resume(tmp_path)
+    with pytest.raises(ValueError):
+        sphi.run(case, resume=tmp_path / "half")

@@ -1,6 +1,7 @@
 //! The `sphi` command line. `main` is a thin wrapper around [`run`], which the Python
 //! module also calls for its `sphi` console command.
 
+pub mod checkpoint;
 mod filter_cmd;
 pub mod output;
 pub mod run_cmd;
@@ -28,6 +29,8 @@ pub struct Cli {
 pub enum Command {
     /// Run a case file
     Run(run_cmd::RunArgs),
+    /// Continue a run from its checkpoint (RUN_DIR/checkpoint.h5), appending to its outputs
+    Resume(run_cmd::ResumeArgs),
     /// Moments, deconvolution coefficients and spectra of a filter (thesis ch. 3, Fig 3.7)
     Filter(filter_cmd::FilterArgs),
 }
@@ -78,6 +81,7 @@ where
     let result = match (cli.command, cli.run) {
         (Some(Command::Filter(a)), _) => filter_cmd::run(&a),
         (Some(Command::Run(a)), _) | (None, Some(a)) => run_cmd::run(&a, stop),
+        (Some(Command::Resume(a)), _) => run_cmd::resume(&a.dir, &a.set, !a.quiet, stop),
         (None, None) => Err(CliError::Usage("give a case file (sphi CASE.toml) or a command; see sphi --help".into())),
     };
     match result {
@@ -108,10 +112,13 @@ pub enum CliError {
     Json(#[from] serde_json::Error),
     #[error("{0}")]
     Case(String),
+    /// the case's geometry cannot be built (from [`run_cmd::simulate`])
+    #[error("{0}")]
+    Setup(sphi_core::case::CaseError),
     #[error("{0}")]
     Solver(String),
     #[error("{0}")]
     Io(String),
-    #[error("interrupted at t = {time:.6} s; the results so far are in {dir}")]
+    #[error("interrupted at t = {time:.6} s; the results so far are in {dir}; continue with: sphi resume {dir}")]
     Interrupted { time: f64, dir: String },
 }

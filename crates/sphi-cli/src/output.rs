@@ -74,6 +74,9 @@ pub struct RunOutput {
     energy: std::io::BufWriter<std::fs::File>,
     snapshots: Vec<(f64, u64, usize)>,
     last_step: Option<u64>,
+    /// bytes written to probes.csv and energy.csv (for checkpoints)
+    probe_bytes: u64,
+    energy_bytes: u64,
 }
 
 fn io_err(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
@@ -110,14 +113,79 @@ impl RunOutput {
             header.push(',');
             header.push_str(&p.name);
         }
-        writeln!(probes, "{header}").map_err(io_err(&ppath))?;
+        header.push('\n');
+        probes.write_all(header.as_bytes()).map_err(io_err(&ppath))?;
         probes.flush().map_err(io_err(&ppath))?;
         let epath = dir.join("energy.csv");
         let mut energy = std::io::BufWriter::new(std::fs::File::create(&epath).map_err(io_err(&epath))?);
-        writeln!(energy, "time,kinetic,potential,boundary_work,fluid_particles").map_err(io_err(&epath))?;
+        let eheader = "time,kinetic,potential,boundary_work,fluid_particles\n";
+        energy.write_all(eheader.as_bytes()).map_err(io_err(&epath))?;
         energy.flush().map_err(io_err(&epath))?;
         drop(h5);
-        Ok(RunOutput { dir: dir.to_path_buf(), probes, energy, snapshots: Vec::new(), last_step: None })
+        Ok(RunOutput {
+            dir: dir.to_path_buf(),
+            probes,
+            energy,
+            snapshots: Vec::new(),
+            last_step: None,
+            probe_bytes: header.len() as u64,
+            energy_bytes: eheader.len() as u64,
+        })
+    }
+
+    /// Reopen a run's outputs to continue them from a checkpoint: the CSV series are cut
+    /// back to what the checkpoint covers and later snapshots are removed, so that the
+    /// continued run appends exactly what an uninterrupted run would have written.
+    pub fn reopen(dir: &Path, case: &sphi_core::case::Case, written: &crate::checkpoint::Written) -> Result<Self, CliError> {
+        write_atomic(&dir.join("case.toml"), &case.to_toml())?;
+        let open = |name: &str, len: u64| -> Result<std::io::BufWriter<std::fs::File>, CliError> {
+            use std::io::Seek;
+            let path = dir.join(name);
+            let mut f = std::fs::OpenOptions::new().write(true).open(&path).map_err(io_err(&path))?;
+            let have = f.metadata().map_err(io_err(&path))?.len();
+            if have < len {
+                return Err(CliError::Io(format!("{}: shorter ({have} bytes) than the checkpoint says ({len})", path.display())));
+            }
+            f.set_len(len).map_err(io_err(&path))?;
+            f.seek(std::io::SeekFrom::End(0)).map_err(io_err(&path))?;
+            Ok(std::io::BufWriter::new(f))
+        };
+        let probes = open("probes.csv", written.probe_bytes)?;
+        let energy = open("energy.csv", written.energy_bytes)?;
+        let h5path = dir.join("particles.h5");
+        let e = h5err(&h5path);
+        let index = snapshot_index(&h5path)?;
+        let keep = written.snapshots as usize;
+        if index.len() < keep {
+            return Err(CliError::Io(format!("{}: {} snapshots, the checkpoint says {keep}", h5path.display(), index.len())));
+        }
+        let h5 = unlocked().append(&h5path).map_err(&e)?;
+        let mut snapshots = Vec::with_capacity(keep);
+        for (k, (name, t, step)) in index.iter().enumerate() {
+            if k < keep {
+                let n = h5.dataset(&format!("{name}/position")).map_err(&e)?.shape()[0];
+                snapshots.push((*t, *step, n));
+            } else {
+                h5.unlink(name).map_err(&e)?;
+            }
+        }
+        h5.close().map_err(&e)?;
+        write_atomic(&dir.join("particles.xdmf"), &xdmf(&snapshots))?;
+        let last_step = snapshots.last().map(|s| s.1);
+        Ok(RunOutput {
+            dir: dir.to_path_buf(),
+            probes,
+            energy,
+            snapshots,
+            last_step,
+            probe_bytes: written.probe_bytes,
+            energy_bytes: written.energy_bytes,
+        })
+    }
+
+    /// How much has been written (for a checkpoint).
+    pub fn written(&self) -> crate::checkpoint::Written {
+        crate::checkpoint::Written { probe_bytes: self.probe_bytes, energy_bytes: self.energy_bytes, snapshots: self.snapshots.len() as u64 }
     }
 
     pub fn probe_row(&mut self, t: f64, values: &[f64]) -> Result<(), CliError> {
@@ -127,23 +195,25 @@ impl RunOutput {
         for v in values {
             row.push_str(&format!(",{v:.9e}"));
         }
-        writeln!(self.probes, "{row}").map_err(io_err(&path))?;
+        row.push('\n');
+        self.probes.write_all(row.as_bytes()).map_err(io_err(&path))?;
+        self.probe_bytes += row.len() as u64;
         self.probes.flush().map_err(io_err(&path))
     }
 
     pub fn energy_row(&mut self, w: &sphi_core::world::World<2>) -> Result<(), CliError> {
         use std::io::Write;
         let path = self.dir.join("energy.csv");
-        writeln!(
-            self.energy,
-            "{:.9e},{:.9e},{:.9e},{:.9e},{}",
+        let row = format!(
+            "{:.9e},{:.9e},{:.9e},{:.9e},{}\n",
             w.time,
             w.kinetic_energy(),
             w.potential_energy(),
             w.boundary_work,
             w.particles.count(sphi_core::particles::Kind::Fluid)
-        )
-        .map_err(io_err(&path))?;
+        );
+        self.energy.write_all(row.as_bytes()).map_err(io_err(&path))?;
+        self.energy_bytes += row.len() as u64;
         self.energy.flush().map_err(io_err(&path))
     }
 
@@ -166,25 +236,10 @@ impl RunOutput {
         let g = h5.create_group(&name).map_err(&e)?;
         g.new_attr::<f64>().create("time").and_then(|a| a.write_scalar(&w.time)).map_err(&e)?;
         g.new_attr::<u64>().create("step").and_then(|a| a.write_scalar(&w.step)).map_err(&e)?;
-        let p = &w.particles;
-        let n = p.len();
-        let vec2 = |v: &[sphi_core::particles::Vector<2>]| -> Vec<f64> { v.iter().flat_map(|x| [x[0], x[1]]).collect() };
-        let put2 = |nm: &str, data: Vec<f64>| g.new_dataset::<f64>().shape([n, 2]).create(nm).and_then(|d| d.write_raw(&data));
-        let put1 = |nm: &str, data: &[f64]| g.new_dataset::<f64>().shape([n]).create(nm).and_then(|d| d.write_raw(data));
-        put2("position", vec2(&p.pos)).map_err(&e)?;
-        put2("velocity", vec2(&p.vel)).map_err(&e)?;
-        put2("velocity_smoothed", vec2(&p.vel_s)).map_err(&e)?;
-        put1("density", &p.rho).map_err(&e)?;
-        put1("pressure", &p.p).map_err(&e)?;
-        put1("density_smoothed", &p.rho_s).map_err(&e)?;
-        put1("pressure_smoothed", &p.p_s).map_err(&e)?;
-        put1("mass", &p.mass).map_err(&e)?;
-        let kind: Vec<i32> = p.kind.iter().map(|k| *k as u8 as i32).collect();
-        g.new_dataset::<i32>().shape([n]).create("kind").and_then(|d| d.write_raw(&kind)).map_err(&e)?;
-        g.new_dataset::<i32>().shape([n]).create("flag").and_then(|d| d.write_raw(&p.flag)).map_err(&e)?;
+        put_particles(&g, &w.particles, false).map_err(&e)?;
         drop(g);
         h5.close().map_err(&e)?;
-        self.snapshots.push((w.time, w.step, n));
+        self.snapshots.push((w.time, w.step, w.particles.len()));
         self.last_step = Some(w.step);
         write_atomic(&self.dir.join("particles.xdmf"), &xdmf(&self.snapshots))
     }
@@ -207,6 +262,7 @@ impl RunOutput {
             "status": status,
             "particles": kinds,
             "fluid_particles_lost": fluid0 as i64 - w.particles.count(Kind::Fluid) as i64,
+            "removed_by_guards": { "escaped": w.removed[0], "too_few_neighbours": w.removed[1] },
             "steps": w.step,
             "simulated_time": w.time,
             "wall_time_s": wall,
@@ -224,6 +280,34 @@ impl RunOutput {
         });
         write_atomic(&self.dir.join("summary.json"), &serde_json::to_string_pretty(&v)?)
     }
+}
+
+/// Write the particle fields as datasets of `g`: those a snapshot shows, and with `all`
+/// also the ones only a checkpoint needs (normal, completeness, dry).
+pub(crate) fn put_particles(g: &hdf5::Group, p: &sphi_core::particles::Particles<2>, all: bool) -> hdf5::Result<()> {
+    let n = p.len();
+    let vec2 = |v: &[sphi_core::particles::Vector<2>]| -> Vec<f64> { v.iter().flat_map(|x| [x[0], x[1]]).collect() };
+    let put2 = |nm: &str, data: Vec<f64>| g.new_dataset::<f64>().shape([n, 2]).create(nm).and_then(|d| d.write_raw(&data));
+    let put1 = |nm: &str, data: &[f64]| g.new_dataset::<f64>().shape([n]).create(nm).and_then(|d| d.write_raw(data));
+    let puti = |nm: &str, data: &[i32]| g.new_dataset::<i32>().shape([n]).create(nm).and_then(|d| d.write_raw(data));
+    put2("position", vec2(&p.pos))?;
+    put2("velocity", vec2(&p.vel))?;
+    put2("velocity_smoothed", vec2(&p.vel_s))?;
+    put1("density", &p.rho)?;
+    put1("pressure", &p.p)?;
+    put1("density_smoothed", &p.rho_s)?;
+    put1("pressure_smoothed", &p.p_s)?;
+    put1("mass", &p.mass)?;
+    let kind: Vec<i32> = p.kind.iter().map(|k| *k as u8 as i32).collect();
+    puti("kind", &kind)?;
+    puti("flag", &p.flag)?;
+    if all {
+        put2("normal", vec2(&p.normal))?;
+        put1("completeness", &p.completeness)?;
+        let dry: Vec<i32> = p.dry.iter().map(|&d| d as i32).collect();
+        puti("dry", &dry)?;
+    }
+    Ok(())
 }
 
 /// The XDMF 3 index of all snapshots: a temporal collection of polyvertex grids whose
@@ -265,7 +349,7 @@ pub fn xdmf(snaps: &[(f64, u64, usize)]) -> String {
 /// HDF5 file options without file locking: a notebook holding `particles.h5` open (h5py,
 /// ParaView) must not make the running simulation's next snapshot fail, nor the other way
 /// round. Safe here: one writer, which only appends whole groups.
-fn unlocked() -> hdf5::FileBuilder {
+pub(crate) fn unlocked() -> hdf5::FileBuilder {
     let mut b = hdf5::File::with_options();
     b.with_fapl(|p| p.file_locking(false));
     b

@@ -1,11 +1,13 @@
 //! `sphi run CASE` (or `sphi CASE`): the time loop with progress, probes, energies,
 //! snapshots and the summary.
 
+use crate::checkpoint::{self, Checkpoint, LoopState};
 use crate::output::RunOutput;
 use crate::CliError;
 use sphi_core::case::Case;
 use sphi_core::diagnostics;
 use sphi_core::particles::Kind;
+use sphi_core::world::Guard;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -25,49 +27,102 @@ pub struct RunArgs {
     pub quiet: bool,
 }
 
+#[derive(clap::Args, Debug, Clone)]
+pub struct ResumeArgs {
+    /// Run directory with a checkpoint.h5, e.g. runs/hydrostatic
+    pub dir: PathBuf,
+    /// Override a value of the run's case, e.g. --set time.end=30 to run further (repeatable)
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// No progress bar or log lines
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
 /// Load and validate a case file with overrides.
 pub fn load_case(path: &Path, overrides: &[String]) -> Result<Case, CliError> {
+    Ok(load_case_text(path, overrides)?.0)
+}
+
+/// [`load_case`], also returning the file's text (to locate later set-up errors in it).
+fn load_case_text(path: &Path, overrides: &[String]) -> Result<(Case, String), CliError> {
     let text = std::fs::read_to_string(path).map_err(|e| CliError::Usage(format!("cannot read case file {}: {e}", path.display())))?;
     let mut case = Case::from_toml_str(&text, overrides).map_err(|e| CliError::Case(format!("{}: {e}", path.display())))?;
     if case.name.is_none() {
         case.name = path.file_stem().map(|s| s.to_string_lossy().into_owned());
     }
-    Ok(case)
+    Ok((case, text))
 }
 
 pub fn run(a: &RunArgs, stop: &mut dyn FnMut() -> bool) -> Result<(), CliError> {
-    let case = load_case(&a.case, &a.set)?;
+    let (case, text) = load_case_text(&a.case, &a.set)?;
     let out_dir = a.out.clone().unwrap_or_else(|| match &case.output.dir {
         Some(d) => PathBuf::from(d),
         None => PathBuf::from("runs").join(case.name.as_deref().unwrap_or("run")),
     });
     // set-up errors (geometry) name the case file like parse errors do
     simulate(&case, &out_dir, !a.quiet, stop).map_err(|e| match e {
-        CliError::Case(m) => CliError::Case(format!("{}: {m}", a.case.display())),
+        CliError::Setup(e) => CliError::Case(format!("{}: {}", a.case.display(), sphi_core::case::locate(&text, e))),
         e => e,
     })
 }
 
-/// Run a validated case into `out_dir`. `stop` is asked after every step; when it returns
-/// true the run ends cleanly (last snapshot, summary with status "interrupted", files
-/// closed) and returns [`CliError::Interrupted`].
+/// Run a validated case into `out_dir` (a set-up error is [`CliError::Setup`]). `stop` is asked after every step; when it returns
+/// true the run ends cleanly (checkpoint, last snapshot, summary with status
+/// "interrupted", files closed) and returns [`CliError::Interrupted`].
 pub fn simulate(case: &Case, out_dir: &Path, progress: bool, stop: &mut dyn FnMut() -> bool) -> Result<(), CliError> {
-    let mut world = sphi_core::setup::build(case).map_err(|e| CliError::Case(e.to_string()))?;
-    let mut out = RunOutput::create(out_dir, case)?;
+    time_loop(case, out_dir, progress, stop, None)
+}
+
+/// `sphi resume RUN_DIR`: continue a run from its checkpoint with its resolved case
+/// (`RUN_DIR/case.toml`) and `overrides` (e.g. a later `time.end`), appending to its
+/// outputs. Without overrides other than `time.end` and output keys, the result is
+/// bit-identical to a run that was never stopped.
+pub fn resume(dir: &Path, overrides: &[String], progress: bool, stop: &mut dyn FnMut() -> bool) -> Result<(), CliError> {
+    let ck = checkpoint::read(dir)?;
+    let (case, text) = load_case_text(&dir.join("case.toml"), overrides)?;
+    if ck.version != sphi_core::VERSION {
+        eprintln!("sphi: warning: the checkpoint was written by sphi {}, this is {}: the continuation may differ from an uninterrupted run", ck.version, sphi_core::VERSION);
+    }
+    if progress {
+        eprintln!("sphi: resuming {} at t = {:.6} s (step {})", dir.display(), ck.time, ck.step);
+    }
+    time_loop(&case, dir, progress, stop, Some(ck)).map_err(|e| match e {
+        CliError::Setup(e) => CliError::Case(format!("{}: {}", dir.join("case.toml").display(), sphi_core::case::locate(&text, e))),
+        e => e,
+    })
+}
+
+fn time_loop(case: &Case, out_dir: &Path, progress: bool, stop: &mut dyn FnMut() -> bool, from: Option<Checkpoint>) -> Result<(), CliError> {
+    let mut world = sphi_core::setup::build(case).map_err(CliError::Setup)?;
     let end = case.time.end;
     let snap_every = case.output.snapshot_every.unwrap_or(end / 50.0);
     let probe_every = case.output.probe_every.unwrap_or(end / 1000.0);
+    let ck_steps = case.output.checkpoint_every_steps;
+    let ck_wall = case.output.checkpoint_every_minutes.unwrap_or(10.0) * 60.0;
     let started = Instant::now();
-    world.evaluate();
     let sample = |w: &sphi_core::world::World<2>| -> Vec<f64> {
         case.probe.iter().map(|p| diagnostics::sample(w, p, case.domain.min, case.domain.max)).collect()
     };
-    out.probe_row(world.time, &sample(&world))?;
-    out.energy_row(&world)?;
-    out.snapshot(&world)?;
-    let mut last_probe_step = world.step;
-    let mut next_snap = snap_every;
-    let mut next_probe = probe_every;
+    let (mut out, mut ls) = match from {
+        None => {
+            let mut out = RunOutput::create(out_dir, case)?;
+            world.evaluate();
+            out.probe_row(world.time, &sample(&world))?;
+            out.energy_row(&world)?;
+            out.snapshot(&world)?;
+            let fluid0 = world.particles.count(Kind::Fluid) as u64;
+            (out, LoopState { next_probe: probe_every, next_snap: snap_every, last_probe_step: 0, fluid0, wall_before: 0.0 })
+        }
+        Some(ck) => {
+            let out = RunOutput::reopen(out_dir, case, &ck.written)?;
+            let ls = ck.loop_state;
+            ck.restore(&mut world);
+            (out, ls)
+        }
+    };
+    let wall = |ls: &LoopState| ls.wall_before + started.elapsed().as_secs_f64();
+    let steps0 = world.step;
     let tty = progress && std::io::stderr().is_terminal();
     let bar = if tty {
         let b = indicatif::ProgressBar::new((end * 1000.0).round() as u64);
@@ -75,34 +130,60 @@ pub fn simulate(case: &Case, out_dir: &Path, progress: bool, stop: &mut dyn FnMu
             indicatif::ProgressStyle::with_template("{bar:40} t = {msg} [{elapsed_precise} < {eta_precise}]")
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
+        b.set_position((world.time * 1000.0) as u64);
+        b.reset_eta();
         Some(b)
     } else {
         None
     };
     let mut last_log = Instant::now();
-    let fluid0 = world.particles.count(Kind::Fluid);
+    let mut last_checkpoint = Instant::now();
+    let mut reported = 0usize;
     let result = loop {
         if world.time >= end - 1e-12 {
             break Ok(());
         }
-        if let Err(e) = world.step() {
+        let stepped = world.step();
+        // guard removals: one line each for the first few, then a count in the summary
+        for r in world.removals.drain(..) {
+            reported += 1;
+            if reported <= MAX_REMOVAL_LINES && progress {
+                let why = match r.guard {
+                    Guard::Escaped => "left the domain",
+                    Guard::TooFewNeighbours => "had too few neighbours",
+                };
+                let msg = format!("sphi: removed fluid particle {} that {why} at ({:.4}, {:.4}), step {}, t = {:.6} s", r.particle, r.pos[0], r.pos[1], r.step, r.time);
+                match &bar {
+                    Some(b) => b.println(msg),
+                    None => eprintln!("{msg}"),
+                }
+                if reported == MAX_REMOVAL_LINES {
+                    eprintln!("sphi: (further removals are counted in summary.json, not listed)");
+                }
+            }
+        }
+        if let Err(e) = stepped {
             break Err(CliError::Solver(e.to_string()));
+        }
+        if world.time + 1e-12 >= ls.next_probe {
+            out.probe_row(world.time, &sample(&world))?;
+            out.energy_row(&world)?;
+            ls.last_probe_step = world.step;
+            ls.next_probe += probe_every;
+        }
+        if world.time + 1e-12 >= ls.next_snap {
+            out.snapshot(&world)?;
+            out.summary(case, &world, wall(&ls), ls.fluid0 as usize, "running")?;
+            ls.next_snap += snap_every;
+        }
+        if ck_steps.is_some_and(|n| world.step % n == 0) || last_checkpoint.elapsed().as_secs_f64() >= ck_wall {
+            checkpoint::write(out_dir, &world, &LoopState { wall_before: wall(&ls), ..ls }, &out.written())?;
+            last_checkpoint = Instant::now();
         }
         if stop() {
             break Err(CliError::Interrupted { time: world.time, dir: out_dir.display().to_string() });
         }
-        if world.time + 1e-12 >= next_probe {
-            out.probe_row(world.time, &sample(&world))?;
-            out.energy_row(&world)?;
-            last_probe_step = world.step;
-            next_probe += probe_every;
-        }
-        if world.time + 1e-12 >= next_snap {
-            out.snapshot(&world)?;
-            out.summary(case, &world, started.elapsed().as_secs_f64(), fluid0, "running")?;
-            next_snap += snap_every;
-        }
-        let rate = world.step as f64 / started.elapsed().as_secs_f64().max(1e-9);
+        let rate = (world.step - steps0) as f64 / started.elapsed().as_secs_f64().max(1e-9);
         if let Some(b) = &bar {
             b.set_position((world.time * 1000.0) as u64);
             b.set_message(format!("{:.4} s / {end} s, {:.0} steps/s, Δt {:.2e}", world.time, rate, world.dt));
@@ -114,36 +195,51 @@ pub fn simulate(case: &Case, out_dir: &Path, progress: bool, stop: &mut dyn FnMu
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let wall = started.elapsed().as_secs_f64();
+    // the state the run ends in (after a non-finite field: the last good state, which the
+    // world went back to), before the final rows below, which a resume cuts off again
+    checkpoint::write(out_dir, &world, &LoopState { wall_before: wall(&ls), ..ls }, &out.written())?;
+    let wall = wall(&ls);
     // the series end at the last state, however the run ended
-    if world.step != last_probe_step {
+    if world.step != ls.last_probe_step {
         out.probe_row(world.time, &sample(&world))?;
         out.energy_row(&world)?;
     }
+    out.snapshot_if_new(&world)?;
+    let fluid0 = ls.fluid0 as usize;
     match result {
         Ok(()) => {
-            out.snapshot_if_new(&world)?;
             out.summary(case, &world, wall, fluid0, "completed")?;
             if progress {
+                let steps = world.step - steps0;
                 eprintln!(
                     "sphi: {} steps to t = {:.4} s in {:.1} s ({:.0} particle-steps/s); results in {}",
-                    world.step,
+                    steps,
                     world.time,
-                    wall,
-                    world.step as f64 * world.particles.len() as f64 / wall.max(1e-9),
+                    started.elapsed().as_secs_f64(),
+                    steps as f64 * world.particles.len() as f64 / started.elapsed().as_secs_f64().max(1e-9),
                     out_dir.display()
                 );
             }
             Ok(())
         }
         Err(e) => {
-            out.snapshot_if_new(&world)?;
             let status = match &e {
                 CliError::Interrupted { .. } => "interrupted".to_string(),
                 e => format!("failed: {e}"),
             };
             out.summary(case, &world, wall, fluid0, &status)?;
-            Err(e)
+            Err(match e {
+                CliError::Solver(m) => CliError::Solver(format!(
+                    "{m}; the last good state (t = {:.6} s) is in {}/{}, and `sphi resume {1}` continues from it (with --set to change the case, e.g. time.cfl)",
+                    world.time,
+                    out_dir.display(),
+                    checkpoint::FILE
+                )),
+                e => e,
+            })
         }
     }
 }
+
+/// Removals listed one per line before only counting them.
+const MAX_REMOVAL_LINES: usize = 10;

@@ -1,5 +1,6 @@
 //! tests/bad_inputs/*.toml: each file's first line `# expect: TEXT` names the text its
-//! one-line error must contain. The run must fail with exit code 1, print exactly one line
+//! one-line error must contain; a second line `# line: N` says where the defect is, and
+//! the error must name that line (every file whose defect is in the text has one). The run must fail with exit code 1, print exactly one line
 //! on stderr and never panic.
 
 use std::path::{Path, PathBuf};
@@ -29,6 +30,7 @@ fn every_bad_input_gives_its_error() {
     let dir = root().join("tests/bad_inputs");
     let out = std::env::temp_dir().join(format!("sphi-test-bad-{}", std::process::id()));
     let mut n = 0;
+    let mut located = 0;
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|x| x == "toml")).collect();
     files.sort();
     for f in files {
@@ -37,9 +39,14 @@ fn every_bad_input_gives_its_error() {
         check(&[f.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"], expect, &f.display().to_string());
         // and it names the case file, for parse and set-up errors alike
         check(&[f.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"], f.to_str().unwrap(), &f.display().to_string());
+        if let Some(line) = text.lines().nth(1).and_then(|l| l.strip_prefix("# line: ")) {
+            check(&[f.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"], &format!(": line {line}: "), &f.display().to_string());
+            located += 1;
+        }
         n += 1;
     }
     assert!(n >= 25, "only {n} bad inputs");
+    assert!(located + 1 >= n, "only {located} of {n} bad inputs say where the defect is");
     // nothing was written for any of them
     assert!(!out.join("particles.h5").exists());
 }

@@ -61,6 +61,8 @@ fn sigint_ends_the_run_cleanly() {
     let err = String::from_utf8_lossy(&res.stderr);
     assert_eq!(res.status.code(), Some(130), "{err}");
     assert!(err.contains("interrupted at t ="), "{err}");
+    assert!(err.contains(&format!("sphi resume {}", out.display())), "the message says how to resume: {err}");
+    assert!(out.join("checkpoint.h5").exists(), "a checkpoint is written");
     let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "interrupted");
     // the last snapshot is the interrupted state, and the series end there too

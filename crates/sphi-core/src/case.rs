@@ -13,6 +13,9 @@ pub enum CaseError {
     Invalid { key: String, msg: String },
     #[error("override `{0}`: expected key=value with a dotted key")]
     BadOverride(String),
+    /// an error located in the case text (1-based line)
+    #[error("line {line}: {source}")]
+    AtLine { line: usize, source: Box<CaseError> },
 }
 
 fn invalid(key: impl Into<String>, msg: impl Into<String>) -> CaseError {
@@ -49,6 +52,8 @@ pub struct Case {
     pub probe: Vec<Probe>,
     #[serde(default)]
     pub output: Output,
+    #[serde(default)]
+    pub guards: GuardSpec,
 }
 
 fn two() -> usize {
@@ -326,6 +331,35 @@ fn d_wallp() -> crate::params::WallPressure {
     crate::params::WallPressure::Extrapolated
 }
 
+/// Checks after every step: what happens to a fluid particle that leaves the domain box or
+/// has too few neighbours (`remove` it and count it, or `stop` the run at the last good
+/// state). Non-finite fields and a collapsing Δt always stop the run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GuardSpec {
+    #[serde(default = "d_remove")]
+    pub escaped: crate::params::GuardAction,
+    /// fewer neighbours than this (fluid and boundary, within the support) trips the guard;
+    /// 0 = no check (an isolated splash particle is legitimate SPH)
+    #[serde(default)]
+    pub min_neighbours: usize,
+    #[serde(default = "d_stop")]
+    pub too_few_neighbours: crate::params::GuardAction,
+}
+
+impl Default for GuardSpec {
+    fn default() -> Self {
+        GuardSpec { escaped: d_remove(), min_neighbours: 0, too_few_neighbours: d_stop() }
+    }
+}
+
+fn d_remove() -> crate::params::GuardAction {
+    crate::params::GuardAction::Remove
+}
+fn d_stop() -> crate::params::GuardAction {
+    crate::params::GuardAction::Stop
+}
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Time {
@@ -401,17 +435,33 @@ pub struct Output {
     /// probe and energy sampling interval (s); default end/1000
     #[serde(default)]
     pub probe_every: Option<f64>,
+    /// write checkpoint.h5 every this many steps (default: by wall time only)
+    #[serde(default)]
+    pub checkpoint_every_steps: Option<u64>,
+    /// write checkpoint.h5 every this many minutes of wall time (default 10); a
+    /// checkpoint is also written when the run ends, however it ends
+    #[serde(default)]
+    pub checkpoint_every_minutes: Option<f64>,
 }
 
 impl Case {
     /// Parse TOML text with `key=value` overrides applied, and validate.
     pub fn from_toml_str(text: &str, overrides: &[String]) -> Result<Case, CaseError> {
-        let mut value: toml::Table = text.parse::<toml::Table>().map_err(|e| CaseError::Parse(one_line(&e.to_string())))?;
+        let mut value: toml::Table = text.parse::<toml::Table>().map_err(|e| located(text, &e, "invalid TOML: "))?;
         for o in overrides {
             apply_override(&mut value, o)?;
         }
-        let case: Case = toml::Value::Table(value).try_into().map_err(|e: toml::de::Error| CaseError::Parse(one_line(&e.to_string())))?;
-        case.validate()?;
+        let case: Case = toml::Value::Table(value).try_into().map_err(|e: toml::de::Error| {
+            // the tree has no positions; the text alone, deserialized with spans, tells
+            // the line (unless an override caused the error)
+            // (this one's message keeps the key path: "… in `sph.order`")
+            let msg = CaseError::Parse(one_line(&e.to_string()));
+            match toml::from_str::<Case>(text).err().and_then(|e| e.span()) {
+                Some(span) => CaseError::AtLine { line: line_of(text, span.start), source: Box::new(msg) },
+                None => msg,
+            }
+        })?;
+        case.validate().map_err(|e| locate(text, e))?;
         Ok(case)
     }
 
@@ -605,6 +655,12 @@ impl Case {
         if let Some(v) = o.probe_every {
             positive("output.probe_every", v)?;
         }
+        if o.checkpoint_every_steps == Some(0) {
+            return Err(invalid("output.checkpoint_every_steps", "must be at least 1"));
+        }
+        if let Some(v) = o.checkpoint_every_minutes {
+            positive("output.checkpoint_every_minutes", v)?;
+        }
         Ok(())
     }
 
@@ -612,6 +668,84 @@ impl Case {
     pub fn sound_speed(&self) -> f64 {
         self.physics.c.unwrap_or_else(|| self.physics.u_ref.unwrap_or(1.0) / self.physics.mach.unwrap_or(1.0))
     }
+}
+
+/// Add the line of the key a validation error names (see [`key_line`]), if it is in `text`.
+pub fn locate(text: &str, e: CaseError) -> CaseError {
+    match &e {
+        CaseError::Invalid { key, .. } => match key_line(text, key) {
+            Some(line) => CaseError::AtLine { line, source: Box::new(e) },
+            None => e,
+        },
+        _ => e,
+    }
+}
+
+/// A TOML error with its line.
+fn located(text: &str, e: &toml::de::Error, prefix: &str) -> CaseError {
+    let mut m = format!("{prefix}{}", one_line(e.message()));
+    if let Some(at) = e.span().and_then(|r| text.get(r)).filter(|t| !t.is_empty() && t.len() <= 40 && !t.contains('\n')) {
+        m.push_str(&format!(" (at `{at}`)"));
+    }
+    let msg = CaseError::Parse(m);
+    match e.span() {
+        Some(span) => CaseError::AtLine { line: line_of(text, span.start), source: Box::new(msg) },
+        None => msg,
+    }
+}
+
+/// 1-based line of byte offset `at`.
+fn line_of(text: &str, at: usize) -> usize {
+    text.as_bytes()[..at.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1
+}
+
+/// The line where the dotted `key` (`particles.spacing`, `fluid[1].max`) is set in the
+/// case text, or where its nearest enclosing table starts; `None` if it is not in the
+/// text (a default, or an override). A line scanner for the subset of TOML case files
+/// use (tables, arrays of tables, `key = value`), not a TOML parser.
+pub fn key_line(text: &str, key: &str) -> Option<usize> {
+    let mut table = String::new();
+    let mut counts: std::collections::HashMap<String, usize> = Default::default();
+    let mut best: Option<(usize, usize)> = None; // (matched length, line)
+    let mut consider = |full: &str, line: usize| {
+        let matches = full == key || (key.starts_with(full) && key[full.len()..].starts_with(['.', '[']));
+        if matches && best.is_none_or(|(len, _)| full.len() > len) {
+            best = Some((full.len(), line));
+        }
+    };
+    let mut in_multiline = false;
+    for (k, raw) in text.lines().enumerate() {
+        let line = raw.trim();
+        // skip the continuation lines of multi-line arrays: `]` closes them
+        if in_multiline {
+            if line.starts_with(']') || line.ends_with(']') {
+                in_multiline = false;
+            }
+            continue;
+        }
+        if let Some(name) = line.strip_prefix("[[").and_then(|l| l.split("]]").next()) {
+            let name = name.trim().to_string();
+            let c = counts.entry(name.clone()).or_insert(0);
+            table = format!("{name}[{c}]");
+            *c += 1;
+            consider(&table, k + 1);
+        } else if let Some(name) = line.strip_prefix('[').and_then(|l| l.split(']').next()) {
+            table = name.trim().to_string();
+            consider(&table, k + 1);
+        } else if let Some((lhs, rhs)) = line.split_once('=') {
+            if line.starts_with('#') {
+                continue;
+            }
+            let name = lhs.trim().trim_matches('"');
+            let full = if table.is_empty() { name.to_string() } else { format!("{table}.{name}") };
+            consider(&full, k + 1);
+            let rhs = rhs.split('#').next().unwrap_or("").trim();
+            if rhs.starts_with('[') && rhs.matches('[').count() > rhs.matches(']').count() {
+                in_multiline = true;
+            }
+        }
+    }
+    best.map(|(_, line)| line)
 }
 
 fn one_line(s: &str) -> String {

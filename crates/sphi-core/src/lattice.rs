@@ -48,6 +48,7 @@ pub fn quiet_params<const D: usize>(dx: f64, h: f64, c: f64) -> Params<D> {
             dry_above_surface: false,
         },
         dt: TimeStep { fixed: Some(0.1 * dx / c), cfl: 0.1, viscous: 0.125, thermal: 0.25, force: 0.25, min: 0.0 },
+        guards: crate::params::Guards::none(),
     }
 }
 

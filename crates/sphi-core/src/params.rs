@@ -86,6 +86,42 @@ pub struct TimeStep {
     pub min: f64,
 }
 
+/// What to do with a particle a guard catches.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GuardAction {
+    /// take it out of the simulation and count it
+    Remove,
+    /// end the run at the last good state
+    Stop,
+}
+
+/// Checks made after every step (issue 9): fluid particles outside the domain box, and
+/// fluid particles with fewer than `min_neighbours` neighbours.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Guards<const D: usize> {
+    /// the domain box; a fluid particle outside it (on a non-periodic axis) has escaped
+    pub lo: Vector<D>,
+    pub hi: Vector<D>,
+    pub escaped: GuardAction,
+    /// 0 = no check
+    pub min_neighbours: usize,
+    pub too_few_neighbours: GuardAction,
+}
+
+impl<const D: usize> Guards<D> {
+    /// No box (nothing escapes), no neighbour check.
+    pub fn none() -> Self {
+        Guards {
+            lo: Vector::<D>::repeat(f64::NEG_INFINITY),
+            hi: Vector::<D>::repeat(f64::INFINITY),
+            escaped: GuardAction::Remove,
+            min_neighbours: 0,
+            too_few_neighbours: GuardAction::Stop,
+        }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Params<const D: usize> {
     /// initial particle spacing Δx
@@ -129,6 +165,7 @@ pub struct Params<const D: usize> {
     pub surface_fallback: f64,
     pub wall: WallParams,
     pub dt: TimeStep,
+    pub guards: Guards<D>,
 }
 
 impl<const D: usize> Params<D> {

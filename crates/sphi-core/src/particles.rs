@@ -96,6 +96,34 @@ impl<const D: usize> Particles<D> {
         self.dry.push(false);
     }
 
+    /// Keep the particles with `keep[i]`, in order (no allocation: every field is
+    /// compacted in place).
+    pub fn retain(&mut self, keep: &[bool]) {
+        fn compact<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
+            let mut n = 0;
+            for i in 0..v.len() {
+                if keep[i] {
+                    v[n] = v[i];
+                    n += 1;
+                }
+            }
+            v.truncate(n);
+        }
+        compact(&mut self.pos, keep);
+        compact(&mut self.vel, keep);
+        compact(&mut self.rho, keep);
+        compact(&mut self.p, keep);
+        compact(&mut self.mass, keep);
+        compact(&mut self.kind, keep);
+        compact(&mut self.flag, keep);
+        compact(&mut self.rho_s, keep);
+        compact(&mut self.p_s, keep);
+        compact(&mut self.vel_s, keep);
+        compact(&mut self.normal, keep);
+        compact(&mut self.completeness, keep);
+        compact(&mut self.dry, keep);
+    }
+
     /// Number of particles of each kind.
     pub fn count(&self, kind: Kind) -> usize {
         self.kind.iter().filter(|k| **k == kind).count()

@@ -6,7 +6,7 @@ use crate::filter::{ConvolutionFilter, DeconvolutionFilter};
 use crate::kernel::{max_order, KernelSpec};
 use crate::kernel_table::KernelTable;
 use crate::neighbours::Periodicity;
-use crate::params::{Params, TimeStep, WallParams};
+use crate::params::{Guards, Params, TimeStep, WallParams};
 use crate::particles::{Kind, Particles, Vector};
 use crate::world::World;
 use std::collections::HashSet;
@@ -139,6 +139,13 @@ pub fn build(case: &Case) -> Result<World<2>, CaseError> {
             thermal: case.time.thermal,
             force: case.time.force,
             min: case.time.min_dt,
+        },
+        guards: Guards {
+            lo: Vector::<2>::new(case.domain.min[0], case.domain.min[1]),
+            hi: Vector::<2>::new(case.domain.max[0], case.domain.max[1]),
+            escaped: case.guards.escaped,
+            min_neighbours: case.guards.min_neighbours,
+            too_few_neighbours: case.guards.too_few_neighbours,
         },
     };
     let lo = Vector::<2>::new(case.domain.min[0], case.domain.min[1]);

@@ -25,6 +25,29 @@ pub enum SolverError {
     NonFinite { field: &'static str, particle: usize, pos: Vec<f64>, step: u64, time: f64 },
     #[error("time step collapsed to {dt:.3e} s (floor {min:.3e}) at step {step}, t = {time:.6} s")]
     DtCollapse { dt: f64, min: f64, step: u64, time: f64 },
+    #[error("fluid particle {particle} left the domain (position {pos:?}) at step {step}, t = {time:.6} s (guards.escaped = \"stop\")")]
+    Escaped { particle: usize, pos: Vec<f64>, step: u64, time: f64 },
+    #[error("fluid particle {particle} has {neighbours} neighbours, fewer than guards.min_neighbours = {min} (position {pos:?}) at step {step}, t = {time:.6} s")]
+    TooFewNeighbours { particle: usize, neighbours: usize, min: usize, pos: Vec<f64>, step: u64, time: f64 },
+}
+
+/// Why a guard removed a particle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Guard {
+    /// it left the domain box
+    Escaped = 0,
+    /// fewer than `guards.min_neighbours` neighbours
+    TooFewNeighbours = 1,
+}
+
+/// A particle removed by a guard: its index before removal, position, step and time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Removal<const D: usize> {
+    pub guard: Guard,
+    pub particle: usize,
+    pub pos: Vector<D>,
+    pub step: u64,
+    pub time: f64,
 }
 
 /// Derivative buffers of one right-hand-side evaluation.
@@ -84,6 +107,11 @@ pub struct World<const D: usize> {
     /// copies of ρ and p read by the wall update while it writes the walls' entries
     /// (kept to reuse their capacity: no allocation in the time loop)
     pub(crate) scratch: (Vec<f64>, Vec<f64>),
+    /// particles removed by the guards since the caller last drained this
+    pub removals: Vec<Removal<D>>,
+    /// particles removed by each [`Guard`] over the whole run
+    pub removed: [u64; 2],
+    keep: Vec<bool>,
 }
 
 impl<const D: usize> World<D> {
@@ -110,6 +138,9 @@ impl<const D: usize> World<D> {
             dt: 0.0,
             boundary_work: 0.0,
             scratch: (Vec::new(), Vec::new()),
+            removals: Vec::new(),
+            removed: [0; 2],
+            keep: Vec::new(),
         };
         w.rates.resize(n);
         w
@@ -229,6 +260,10 @@ impl<const D: usize> World<D> {
     }
 
     /// One predictor–corrector step (Monaghan 1989, as (5.33)–(5.35)); returns Δt.
+    ///
+    /// On a non-finite field the world is put back to the state at the start of the step
+    /// (the last good state) before the error is returned; a guard that stops the run
+    /// leaves the state that tripped it (finite, for the user to inspect).
     pub fn step(&mut self) -> Result<f64, SolverError> {
         if self.step == 0 && self.dt == 0.0 {
             self.evaluate();
@@ -274,14 +309,97 @@ impl<const D: usize> World<D> {
             }
         }
         self.place_moving_boundaries(t0 + dt);
+        let (work0, dt0) = (self.boundary_work, self.dt);
         self.boundary_work += wdot * dt;
         self.time = t0 + dt;
         self.step += 1;
         self.dt = dt;
-        self.check_finite()?;
+        if let Err(e) = self.check_finite() {
+            self.restore_saved(t0, work0, dt0);
+            return Err(e);
+        }
+        self.guard_escaped()?;
         // rates at the new state: the next step's predictor and the diagnostics use them
         self.evaluate();
+        if self.guard_neighbours()? {
+            self.evaluate();
+        }
         Ok(dt)
+    }
+
+    /// Back to the state saved at the start of the step.
+    fn restore_saved(&mut self, t0: f64, work0: f64, dt0: f64) {
+        let p = &mut self.particles;
+        p.pos.clone_from(&self.saved.pos);
+        p.vel.clone_from(&self.saved.vel);
+        p.rho.clone_from(&self.saved.rho);
+        p.p.clone_from(&self.saved.p);
+        self.time = t0;
+        self.step -= 1;
+        self.boundary_work = work0;
+        self.dt = dt0;
+        self.evaluate();
+    }
+
+    /// Remove (or stop at) fluid particles outside the domain box on its non-periodic axes.
+    fn guard_escaped(&mut self) -> Result<(), SolverError> {
+        let g = self.params.guards;
+        let p = &self.particles;
+        let outside = |x: &Vector<D>| (0..D).any(|k| self.periodic.period[k].is_none() && (x[k] < g.lo[k] || x[k] > g.hi[k]));
+        let hit = |i: usize| p.kind[i].is_fluid() && outside(&p.pos[i]);
+        if g.escaped == crate::params::GuardAction::Stop {
+            if let Some(i) = (0..p.len()).find(|&i| hit(i)) {
+                return Err(SolverError::Escaped { particle: i, pos: p.pos[i].iter().copied().collect(), step: self.step, time: self.time });
+            }
+            return Ok(());
+        }
+        self.keep.clear();
+        self.keep.extend((0..p.len()).map(|i| !hit(i)));
+        self.remove_unkept(Guard::Escaped);
+        Ok(())
+    }
+
+    /// Remove (or stop at) fluid particles with too few neighbours; true if any was removed.
+    fn guard_neighbours(&mut self) -> Result<bool, SolverError> {
+        let g = self.params.guards;
+        if g.min_neighbours == 0 {
+            return Ok(false);
+        }
+        let p = &self.particles;
+        let few = |i: usize| p.kind[i].is_fluid() && self.neighbours.of(i).len() < g.min_neighbours;
+        if g.too_few_neighbours == crate::params::GuardAction::Stop {
+            if let Some(i) = (0..p.len()).find(|&i| few(i)) {
+                return Err(SolverError::TooFewNeighbours {
+                    particle: i,
+                    neighbours: self.neighbours.of(i).len(),
+                    min: g.min_neighbours,
+                    pos: p.pos[i].iter().copied().collect(),
+                    step: self.step,
+                    time: self.time,
+                });
+            }
+            return Ok(false);
+        }
+        self.keep.clear();
+        self.keep.extend((0..p.len()).map(|i| !few(i)));
+        Ok(self.remove_unkept(Guard::TooFewNeighbours))
+    }
+
+    /// Record and remove the particles not marked in `self.keep`; true if any.
+    fn remove_unkept(&mut self, guard: Guard) -> bool {
+        let before = self.removals.len();
+        for (i, &k) in self.keep.iter().enumerate() {
+            if !k {
+                self.removals.push(Removal { guard, particle: i, pos: self.particles.pos[i], step: self.step, time: self.time });
+            }
+        }
+        let n = (self.removals.len() - before) as u64;
+        if n == 0 {
+            return false;
+        }
+        self.removed[guard as usize] += n;
+        self.particles.retain(&self.keep);
+        true
     }
 
     fn check_finite(&self) -> Result<(), SolverError> {

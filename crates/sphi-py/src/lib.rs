@@ -295,12 +295,30 @@ fn toml_to_dict<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>>
 
 /// Run a case (complete TOML) into `out`. The GIL is released while the solver runs; every
 /// 0.1 s of wall time the thread takes it back to let Python handle signals, so Ctrl-C ends
-/// the run cleanly (last snapshot and summary written, files closed) and then raises
-/// KeyboardInterrupt. Solver failures raise RuntimeError (the results so far stay on disk).
+/// the run cleanly (checkpoint, last snapshot and summary written, files closed) and then
+/// raises KeyboardInterrupt. Solver failures raise RuntimeError (the results so far stay on
+/// disk).
 #[pyfunction]
 #[pyo3(signature = (text, out, progress=true))]
 fn run_case(py: Python<'_>, text: &str, out: &str, progress: bool) -> PyResult<()> {
     let case = sphi_core::case::Case::from_toml_str(text, &[]).map_err(case_err)?;
+    with_signals(py, |stop| sphi_cli::run_cmd::simulate(&case, std::path::Path::new(out), progress, stop))
+}
+
+/// Continue the run in `out` from its checkpoint, with `overrides` ("dotted.key=value")
+/// applied to its case, appending to its outputs (as `sphi resume`).
+#[pyfunction]
+#[pyo3(signature = (out, overrides, progress=true))]
+fn resume_case(py: Python<'_>, out: &str, overrides: Vec<String>, progress: bool) -> PyResult<()> {
+    with_signals(py, |stop| sphi_cli::run_cmd::resume(std::path::Path::new(out), &overrides, progress, stop))
+}
+
+/// Run `f` without the GIL, handing it a stop rule that lets Python handle signals every
+/// 0.1 s; CLI errors become Python exceptions.
+fn with_signals<F>(py: Python<'_>, f: F) -> PyResult<()>
+where
+    F: FnOnce(&mut dyn FnMut() -> bool) -> Result<(), sphi_cli::CliError> + Send,
+{
     let mut pending: Option<PyErr> = None;
     let result = py.detach(|| {
         let mut last = std::time::Instant::now();
@@ -317,7 +335,7 @@ fn run_case(py: Python<'_>, text: &str, out: &str, progress: bool) -> PyResult<(
                 }
             })
         };
-        sphi_cli::run_cmd::simulate(&case, std::path::Path::new(out), progress, &mut stop)
+        f(&mut stop)
     });
     match result {
         Ok(()) => Ok(()),
@@ -325,6 +343,8 @@ fn run_case(py: Python<'_>, text: &str, out: &str, progress: bool) -> PyResult<(
             Err(pending.unwrap_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("interrupted")))
         }
         Err(sphi_cli::CliError::Case(m)) => Err(case_err(m)),
+        Err(sphi_cli::CliError::Setup(e)) => Err(case_err(e)),
+        Err(sphi_cli::CliError::Usage(m)) => Err(pyo3::exceptions::PyFileNotFoundError::new_err(m)),
         Err(e) => Err(pyo3::exceptions::PyRuntimeError::new_err(e.to_string())),
     }
 }
@@ -367,6 +387,7 @@ fn _sphi(m: &Bound<'_, PyModule>) -> PyResult<()> {
         wrap_pyfunction!(toml_literal, m)?,
         wrap_pyfunction!(toml_to_dict, m)?,
         wrap_pyfunction!(run_case, m)?,
+        wrap_pyfunction!(resume_case, m)?,
         wrap_pyfunction!(snapshot_index, m)?,
         wrap_pyfunction!(read_snapshot, m)?,
     ] {

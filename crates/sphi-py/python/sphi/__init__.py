@@ -22,9 +22,9 @@ Filters (thesis ch. 3)::
 from ._sphi import KERNELS, Filter, __version__, filter_spectrum
 from ._sphi import filter_moments as _filter_moments
 from ._case import Case, CaseError
-from ._result import Result, load, run
+from ._result import Result, load, resume, run
 
-__all__ = ["Case", "CaseError", "Result", "run", "load", "Filter", "filter_moments", "filter_spectrum", "KERNELS", "__version__"]
+__all__ = ["Case", "CaseError", "Result", "run", "resume", "load", "Filter", "filter_moments", "filter_spectrum", "KERNELS", "__version__"]
 
 def filter_moments(kernel="rational", p=None, order=4, dim=2, deconvolution="exact", cutoff=None):
     """Moments of the exact and approximate deconvolution filters (thesis Fig 3.7).

@@ -106,11 +106,31 @@ def load(run_dir: PathLike) -> Result:
     return Result(run_dir)
 
 
+def resume(run_dir: PathLike, overrides: Optional[Mapping[str, Any]] = None, progress: bool = True) -> Result:
+    """Continue the run in ``run_dir`` from its checkpoint (``checkpoint.h5``, written every
+    ``output.checkpoint_every_minutes``, on Ctrl-C and when a run ends), appending to its
+    outputs, and return its :class:`sphi.Result`::
+
+        r = sphi.resume("runs/hydrostatic", overrides={"time.end": 30.0})
+
+    With no overrides but ``time.end`` (and output keys) the result is bit-identical to a
+    run that was never stopped.
+    """
+    sets = [f"{k}={_sphi.toml_literal(v)}" for k, v in (overrides or {}).items()]
+    _sphi.resume_case(os.fspath(run_dir), sets, progress)
+    return Result(run_dir)
+
+
+# `run` has a parameter named `resume`
+_resume = resume
+
+
 def run(
-    case: Union[Case, PathLike],
+    case: Union[Case, PathLike, None] = None,
     out: Optional[PathLike] = None,
     overrides: Optional[Mapping[str, Any]] = None,
     progress: bool = True,
+    resume: Optional[PathLike] = None,
 ) -> Result:
     """Run a case (a :class:`sphi.Case` or the path of a case file) and return its
     :class:`sphi.Result`.
@@ -120,10 +140,21 @@ def run(
         r = sphi.run("cases/hydrostatic.toml", overrides={"time.end": 0.05})
 
     ``out`` defaults to the case's ``output.dir``, else ``runs/<case name>``. The solver
-    runs without the GIL. Ctrl-C stops it cleanly: the last state is written, the summary
-    says ``interrupted``, and KeyboardInterrupt is raised; ``sphi.load(out)`` reads what
-    was written. A solver failure raises RuntimeError, with the results so far on disk.
+    runs without the GIL. Ctrl-C stops it cleanly: a checkpoint and the last state are
+    written, the summary says ``interrupted``, and KeyboardInterrupt is raised;
+    ``sphi.load(out)`` reads what was written. A solver failure raises RuntimeError, with
+    the results so far (and the last good state as a checkpoint) on disk.
+
+    ``resume=RUN_DIR`` continues that run from its checkpoint instead (``case`` and ``out``
+    are not given; ``overrides`` apply to the run's case, e.g. ``{"time.end": 30}``), as
+    ``sphi resume RUN_DIR`` does; see :func:`sphi.resume`.
     """
+    if resume is not None:
+        if case is not None or out is not None:
+            raise ValueError("give either a case (and out) or resume=RUN_DIR, not both")
+        return _resume(resume, overrides=overrides, progress=progress)
+    if case is None:
+        raise TypeError("run() needs a case (a sphi.Case or a case file) or resume=RUN_DIR")
     if not isinstance(case, Case):
         case = Case.from_toml(case)
     else:

@@ -1,0 +1,176 @@
+//! Checkpoints: the complete state of a run in `RUN_DIR/checkpoint.h5`, from which
+//! `sphi resume RUN_DIR` continues bit-identically (issue 9).
+//!
+//! What "complete" means: the world's state after a step is its particles (every field),
+//! time, step, last Δt, boundary work and guard counters; the integrator's half-step
+//! storage is rebuilt from it at the start of the next step, and the rates by one
+//! evaluation, both deterministically. The time loop adds its own state: the next probe
+//! and snapshot times (accumulated sums, so stored, not recomputed), and how much of each
+//! output had been written, so that rows and snapshots written after the checkpoint (the
+//! final state of an interrupted run) are cut off on resume.
+
+use crate::output::{put_particles, unlocked};
+use crate::CliError;
+use sphi_core::particles::{Kind, Particles, Vector};
+use sphi_core::world::World;
+use std::path::Path;
+
+pub const FILE: &str = "checkpoint.h5";
+
+/// The time loop's own state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoopState {
+    pub next_probe: f64,
+    pub next_snap: f64,
+    pub last_probe_step: u64,
+    /// fluid particles at the start of the run
+    pub fluid0: u64,
+    /// wall-clock seconds spent before this session
+    pub wall_before: f64,
+}
+
+/// How much of each output a checkpoint covers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Written {
+    pub probe_bytes: u64,
+    pub energy_bytes: u64,
+    pub snapshots: u64,
+}
+
+/// A checkpoint as read back.
+pub struct Checkpoint {
+    pub particles: Particles<2>,
+    pub time: f64,
+    pub step: u64,
+    pub dt: f64,
+    pub boundary_work: f64,
+    pub removed: [u64; 2],
+    pub loop_state: LoopState,
+    pub written: Written,
+    pub version: String,
+}
+
+impl Checkpoint {
+    /// Put the checkpointed state into a world freshly built from the same case.
+    pub fn restore(self, w: &mut World<2>) {
+        w.particles = self.particles;
+        w.time = self.time;
+        w.step = self.step;
+        w.dt = self.dt;
+        w.boundary_work = self.boundary_work;
+        w.removed = self.removed;
+        w.evaluate();
+    }
+}
+
+fn err(path: &Path) -> impl Fn(hdf5::Error) -> CliError + '_ {
+    move |source| CliError::Hdf5 { path: path.display().to_string(), source }
+}
+
+/// Write `RUN_DIR/checkpoint.h5` atomically (a temporary file renamed over the old one:
+/// a crash while writing leaves the previous checkpoint intact).
+pub fn write(dir: &Path, w: &World<2>, ls: &LoopState, written: &Written) -> Result<(), CliError> {
+    let path = dir.join(FILE);
+    let tmp = dir.join("checkpoint.h5.tmp");
+    let e = err(&tmp);
+    {
+        let f = unlocked().create(&tmp).map_err(&e)?;
+        let scalars_f64 = [
+            ("time", w.time),
+            ("dt", w.dt),
+            ("boundary_work", w.boundary_work),
+            ("next_probe", ls.next_probe),
+            ("next_snap", ls.next_snap),
+            ("wall_before", ls.wall_before),
+        ];
+        for (name, v) in scalars_f64 {
+            f.new_attr::<f64>().create(name).and_then(|a| a.write_scalar(&v)).map_err(&e)?;
+        }
+        let scalars_u64 = [
+            ("step", w.step),
+            ("last_probe_step", ls.last_probe_step),
+            ("fluid0", ls.fluid0),
+            ("removed_escaped", w.removed[0]),
+            ("removed_too_few_neighbours", w.removed[1]),
+            ("probe_bytes", written.probe_bytes),
+            ("energy_bytes", written.energy_bytes),
+            ("snapshots", written.snapshots),
+        ];
+        for (name, v) in scalars_u64 {
+            f.new_attr::<u64>().create(name).and_then(|a| a.write_scalar(&v)).map_err(&e)?;
+        }
+        let vers = sphi_core::VERSION.parse::<hdf5::types::VarLenUnicode>().unwrap_or_default();
+        f.new_attr::<hdf5::types::VarLenUnicode>().create("sphi_version").and_then(|a| a.write_scalar(&vers)).map_err(&e)?;
+        put_particles(&f, &w.particles, true).map_err(&e)?;
+        f.close().map_err(&e)?;
+    }
+    std::fs::rename(&tmp, &path).map_err(|x| CliError::Io(format!("{}: {x}", path.display())))
+}
+
+/// Read `RUN_DIR/checkpoint.h5`.
+pub fn read(dir: &Path) -> Result<Checkpoint, CliError> {
+    let path = dir.join(FILE);
+    if !path.exists() {
+        return Err(CliError::Usage(format!(
+            "{} has no {FILE}: nothing to resume (a run writes one every output.checkpoint_every_minutes and when it ends)",
+            dir.display()
+        )));
+    }
+    let e = err(&path);
+    let f = unlocked().open(&path).map_err(&e)?;
+    let af = |name: &str| -> Result<f64, CliError> { f.attr(name).and_then(|a| a.read_scalar::<f64>()).map_err(&e) };
+    let au = |name: &str| -> Result<u64, CliError> { f.attr(name).and_then(|a| a.read_scalar::<u64>()).map_err(&e) };
+    let d1 = |name: &str| -> Result<Vec<f64>, CliError> { f.dataset(name).and_then(|d| d.read_raw::<f64>()).map_err(&e) };
+    let di = |name: &str| -> Result<Vec<i32>, CliError> { f.dataset(name).and_then(|d| d.read_raw::<i32>()).map_err(&e) };
+    let d2 = |name: &str| -> Result<Vec<Vector<2>>, CliError> {
+        Ok(d1(name)?.chunks_exact(2).map(|c| Vector::<2>::new(c[0], c[1])).collect())
+    };
+    let version = f
+        .attr("sphi_version")
+        .and_then(|a| a.read_scalar::<hdf5::types::VarLenUnicode>())
+        .map(|s| s.as_str().to_string())
+        .map_err(&e)?;
+    let bad = |what: &str| CliError::Io(format!("{}: damaged checkpoint ({what})", path.display()));
+    let kind = di("kind")?
+        .into_iter()
+        .map(|k| usize::try_from(k).ok().and_then(|k| Kind::ALL.get(k).copied()).ok_or_else(|| bad("particle kind")))
+        .collect::<Result<Vec<_>, _>>()?;
+    let p = Particles {
+        pos: d2("position")?,
+        vel: d2("velocity")?,
+        rho: d1("density")?,
+        p: d1("pressure")?,
+        mass: d1("mass")?,
+        kind,
+        flag: di("flag")?,
+        rho_s: d1("density_smoothed")?,
+        p_s: d1("pressure_smoothed")?,
+        vel_s: d2("velocity_smoothed")?,
+        normal: d2("normal")?,
+        completeness: d1("completeness")?,
+        dry: di("dry")?.into_iter().map(|d| d != 0).collect(),
+    };
+    let n = p.pos.len();
+    let lens = [p.vel.len(), p.rho.len(), p.p.len(), p.mass.len(), p.kind.len(), p.flag.len(), p.rho_s.len(), p.p_s.len()];
+    let lens2 = [p.vel_s.len(), p.normal.len(), p.completeness.len(), p.dry.len()];
+    if lens.iter().chain(lens2.iter()).any(|&l| l != n) {
+        return Err(bad("fields of different lengths"));
+    }
+    Ok(Checkpoint {
+        particles: p,
+        time: af("time")?,
+        step: au("step")?,
+        dt: af("dt")?,
+        boundary_work: af("boundary_work")?,
+        removed: [au("removed_escaped")?, au("removed_too_few_neighbours")?],
+        loop_state: LoopState {
+            next_probe: af("next_probe")?,
+            next_snap: af("next_snap")?,
+            last_probe_step: au("last_probe_step")?,
+            fluid0: au("fluid0")?,
+            wall_before: af("wall_before")?,
+        },
+        written: Written { probe_bytes: au("probe_bytes")?, energy_bytes: au("energy_bytes")?, snapshots: au("snapshots")? },
+        version,
+    })
+}

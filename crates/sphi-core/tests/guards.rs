@@ -1,0 +1,127 @@
+//! The guards after every step (issue 9, item 3): escaped particles and particles with
+//! too few neighbours are removed and counted or stop the run, naming the particle; a
+//! non-finite field stops the run with the world back at the last good state.
+
+use sphi_core::case::Case;
+use sphi_core::particles::Kind;
+use sphi_core::world::{Guard, SolverError, World};
+
+/// A 10 × 10 block falling freely (no walls) in a box whose floor is 2 cm below it.
+fn falling(extra: &str) -> World<2> {
+    let text = format!(
+        r#"
+[domain]
+min = [0.0, 0.0]
+max = [0.2, 0.2]
+[particles]
+spacing = 0.01
+[[fluid]]
+min = [0.05, 0.02]
+max = [0.15, 0.12]
+[physics]
+c = 20.0
+[sph]
+kernel = "wendland-c2"
+neighbours = 21
+[pressure]
+model = "tait"
+[time]
+end = 1.0
+{extra}
+"#
+    );
+    let case = Case::from_toml_str(&text, &[]).unwrap();
+    sphi_core::setup::build(&case).unwrap()
+}
+
+fn fluid(w: &World<2>) -> usize {
+    w.particles.count(Kind::Fluid)
+}
+
+#[test]
+fn escaped_particles_are_removed_and_counted() {
+    let mut w = falling("");
+    let n0 = fluid(&w);
+    assert_eq!(n0, 100);
+    let mut removals = Vec::new();
+    // free fall from y ≥ 0.025 m: the bottom row leaves y = 0 after √(2·0.025/g) ≈ 0.071 s
+    while w.time < 0.1 {
+        w.step().unwrap();
+        removals.append(&mut w.removals);
+    }
+    assert!(!removals.is_empty(), "nothing left the box by t = {}", w.time);
+    assert_eq!(w.removed, [removals.len() as u64, 0]);
+    assert_eq!(fluid(&w), n0 - removals.len());
+    for r in &removals {
+        assert_eq!(r.guard, Guard::Escaped);
+        assert!(r.pos[1] < 0.0, "removed at {:?}, inside the box", r.pos);
+        assert!(r.time > 0.06 && r.time <= w.time, "removed at t = {}", r.time);
+    }
+    // what is left is inside the box
+    assert!(w.particles.pos.iter().all(|x| x[1] >= 0.0));
+}
+
+#[test]
+fn escaped_particle_can_stop_the_run() {
+    let mut w = falling("[guards]\nescaped = \"stop\"");
+    let err = loop {
+        match w.step() {
+            Ok(_) => assert!(w.time < 0.2, "no particle left the box"),
+            Err(e) => break e,
+        }
+    };
+    let SolverError::Escaped { particle, pos, step, time } = &err else { panic!("{err}") };
+    assert!(pos[1] < 0.0);
+    assert_eq!(*step, w.step);
+    assert_eq!(*time, w.time);
+    assert_eq!(w.particles.pos[*particle][1], pos[1]);
+    assert_eq!(fluid(&w), 100, "nothing removed");
+    let msg = err.to_string();
+    assert!(msg.contains(&format!("particle {particle}")) && msg.contains("left the domain"), "{msg}");
+}
+
+#[test]
+fn too_few_neighbours_stops_or_removes() {
+    // 21 neighbours inside the block, 5–11 at its corners and edges: asking for 9 trips it
+    let mut w = falling("[guards]\nmin_neighbours = 9");
+    let err = w.step().unwrap_err();
+    let SolverError::TooFewNeighbours { particle, neighbours, min, .. } = err else { panic!("{err}") };
+    assert_eq!(min, 9);
+    assert!(neighbours < 9);
+    assert_eq!(w.neighbours.of(particle).len(), neighbours);
+
+    let mut w = falling("[guards]\nmin_neighbours = 9\ntoo_few_neighbours = \"remove\"");
+    w.step().unwrap();
+    let removed = w.removals.len();
+    assert!(removed >= 4, "the four corners at least: {removed}");
+    assert_eq!(w.removed, [0, removed as u64]);
+    assert_eq!(fluid(&w), 100 - removed);
+    assert!(w.removals.iter().all(|r| r.guard == Guard::TooFewNeighbours));
+}
+
+#[test]
+fn a_non_finite_field_leaves_the_last_good_state() {
+    // the tank with a fixed Δt 10× its acoustic limit: it blows up within a few steps
+    let mut w = falling_dt();
+    let (err, good) = loop {
+        let good = w.particles.pos.clone();
+        let (t, s) = (w.time, w.step);
+        match w.step() {
+            Ok(_) => assert!(w.step < 2000, "no blow-up"),
+            Err(e) => {
+                assert_eq!((w.time, w.step), (t, s), "time and step back at the last good state");
+                break (e, good);
+            }
+        }
+    };
+    assert!(matches!(err, SolverError::NonFinite { .. }), "{err}");
+    assert_eq!(w.particles.pos, good, "positions back at the last good state");
+    assert!(w.particles.vel.iter().all(|v| v.iter().all(|x| x.is_finite())));
+}
+
+/// The hydrostatic tank with Δt = 2 ms (its acoustic limit is 0.2 Δx/c ≈ 1.2e-4 s).
+fn falling_dt() -> World<2> {
+    let text = include_str!("../../../cases/hydrostatic.toml");
+    let case = Case::from_toml_str(text, &["time.dt=2e-3".into()]).unwrap();
+    sphi_core::setup::build(&case).unwrap()
+}
