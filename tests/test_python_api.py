@@ -166,3 +166,80 @@ def test_resume_continues_a_run_bit_identically(tmp_path):
         sphi.resume(tmp_path)
     with pytest.raises(ValueError):
         sphi.run(case, resume=tmp_path / "half")
+
+
+def periodic_box(n=20, order=0):
+    """A fully periodic 0.2 m box of fluid, no gravity."""
+    return sphi.Case.from_dict({
+        "domain": {"min": [0.0, 0.0], "max": [0.2, 0.2], "periodic": [True, True]},
+        "particles": {"spacing": 0.2 / n},
+        "fluid": [{"min": [0.0, 0.0], "max": [0.2, 0.2]}],
+        "physics": {"c": 10.0, "nu": 1e-4, "gravity": [0.0, 0.0]},
+        "sph": {"kernel": "wendland-c2", "neighbours": 21, "order": order},
+        "pressure": {"model": "tait"},
+        "time": {"end": 0.004, "cfl": 0.2},
+        "output": {"probe_every": 0.001, "snapshot_every": 0.002},
+    })
+
+
+def test_user_initial_fields_reach_the_solver(tmp_path):
+    case = periodic_box()
+    parts = case.particles()
+    assert parts["position"].shape == (400, 2)
+    x, y = parts["x"], parts["y"]
+    u = 0.1 * np.sin(2 * np.pi * y / 0.2)          # a shear wave
+    case.set_initial(u=u, flag=(x > 0.1).astype(int))
+    r = sphi.run(case, out=tmp_path / "shear", progress=False)
+    s0 = r.snapshot(0)
+    fluid = s0["kind"] == 0
+    assert np.array_equal(s0["velocity"][fluid][:, 0], u)      # bit for bit through the CSV
+    assert np.array_equal(s0["flag"][fluid], (x > 0.1).astype(np.int32))
+    # the run directory keeps its own copy of the initial file, and its case points there
+    assert (tmp_path / "shear" / "initial.csv").exists()
+    assert str(tmp_path / "shear" / "initial.csv") in (tmp_path / "shear" / "case.toml").read_text()
+    # a shear wave only decays (viscosity): the kinetic energy falls, and u keeps its shape
+    ke = r.energy["kinetic"]
+    assert ke[-1] < ke[0] and ke[-1] > 0.9 * ke[0]
+    last = r.snapshot(-1)
+    assert np.corrcoef(last["velocity"][fluid][:, 0], np.sin(2 * np.pi * last["position"][fluid][:, 1] / 0.2))[0, 1] > 0.999
+
+
+def test_bad_initial_fields_are_clear_errors():
+    case = periodic_box()
+    before = case.to_toml()
+    with pytest.raises(sphi.CaseError, match="400"):
+        case.set_initial(u=np.zeros(399))
+    with pytest.raises(sphi.CaseError, match="finite"):
+        case.set_initial(u=np.full(400, np.nan))
+    with pytest.raises(sphi.CaseError, match="unknown column"):
+        case.set_initial(w=np.zeros(400))
+    with pytest.raises(sphi.CaseError, match="outside the domain"):
+        case.set_initial(x=[0.05, 0.5], y=[0.05, 0.05])
+    assert case.to_toml() == before, "a failed set_initial leaves the case unchanged"
+
+
+def test_a_particle_layout_given_as_arrays(tmp_path):
+    g = (np.arange(20) + 0.5) * 0.01
+    x, y = np.meshgrid(g, g)
+    d = periodic_box().to_dict()
+    del d["fluid"]
+    case = sphi.Case.from_dict(d, initial={"x": x.ravel(), "y": y.ravel(), "v": np.full(400, 0.05)})
+    assert case["fluid"] == []
+    p = case.particles()
+    assert np.array_equal(p["x"], x.ravel()) and np.all(p["velocity"][:, 1] == 0.05)
+    r = sphi.run(case, out=tmp_path / "layout", progress=False)
+    last = r.snapshot(-1)
+    # uniform flow in a periodic box: advected unchanged, positions wrapped into the box
+    assert np.allclose(last["velocity"][:, 1], 0.05, atol=1e-12)
+    assert last["position"].min() >= 0.0 and last["position"].max() < 0.2
+
+
+def test_periodic_box_example_follows_the_exact_decay(tmp_path):
+    mod = runpy.run_path(str(ROOT / "examples" / "periodic_box.py"))
+    result, png, ke, exact = mod["main"](0.1, str(tmp_path / "box"))
+    assert result.summary["status"] == "completed"
+    # the shear wave's kinetic energy follows exp(−2νk²t) within 1% over 0.1 s (8% decay)
+    assert abs(ke[-1] / exact[-1] - 1) < 0.01, (ke[-1], exact[-1])
+    assert ke[-1] < 0.95 * ke[0]
+    if png is not None:
+        assert png.read_bytes()[:4] == b"\x89PNG"

@@ -3,6 +3,7 @@
 
 pub mod checkpoint;
 mod filter_cmd;
+pub mod initial;
 pub mod output;
 pub mod run_cmd;
 

@@ -55,7 +55,12 @@ fn load_case_text(path: &Path, overrides: &[String]) -> Result<(Case, String), C
 }
 
 pub fn run(a: &RunArgs, stop: &mut dyn FnMut() -> bool) -> Result<(), CliError> {
-    let (case, text) = load_case_text(&a.case, &a.set)?;
+    let (mut case, text) = load_case_text(&a.case, &a.set)?;
+    // initial.file is relative to the case file's directory
+    if let Some(f) = &case.initial.file {
+        let dir = a.case.parent().unwrap_or(Path::new(""));
+        case.initial.file = Some(dir.join(f).display().to_string());
+    }
     let out_dir = a.out.clone().unwrap_or_else(|| match &case.output.dir {
         Some(d) => PathBuf::from(d),
         None => PathBuf::from("runs").join(case.name.as_deref().unwrap_or("run")),
@@ -94,7 +99,30 @@ pub fn resume(dir: &Path, overrides: &[String], progress: bool, stop: &mut dyn F
 }
 
 fn time_loop(case: &Case, out_dir: &Path, progress: bool, stop: &mut dyn FnMut() -> bool, from: Option<Checkpoint>) -> Result<(), CliError> {
-    let mut world = sphi_core::setup::build(case).map_err(CliError::Setup)?;
+    let init = match &case.initial.file {
+        Some(f) => Some(crate::initial::load(Path::new(f)).map_err(CliError::Setup)?),
+        None => None,
+    };
+    let mut world = sphi_core::setup::build_with(case, init.as_ref()).map_err(CliError::Setup)?;
+    // a new run keeps a copy of its initial file, and its case.toml points there: the run
+    // directory is complete (and `sphi resume` finds it)
+    let resolved;
+    let case = match (&case.initial.file, &from) {
+        (Some(f), None) => {
+            let src = Path::new(f);
+            let name = format!("initial.{}", src.extension().and_then(|e| e.to_str()).unwrap_or("csv"));
+            std::fs::create_dir_all(out_dir).map_err(|e| CliError::Io(format!("cannot create the output directory {} (--out): {e}", out_dir.display())))?;
+            let dst = std::path::absolute(out_dir.join(&name)).map_err(|e| CliError::Io(format!("{}: {e}", out_dir.display())))?;
+            if std::path::absolute(src).ok().as_deref() != Some(dst.as_path()) {
+                std::fs::copy(src, &dst).map_err(|e| CliError::Io(format!("copying {} to {}: {e}", src.display(), dst.display())))?;
+            }
+            let mut c = case.clone();
+            c.initial.file = Some(dst.display().to_string());
+            resolved = c;
+            &resolved
+        }
+        _ => case,
+    };
     let end = case.time.end;
     let snap_every = case.output.snapshot_every.unwrap_or(end / 50.0);
     let probe_every = case.output.probe_every.unwrap_or(end / 1000.0);

@@ -145,3 +145,58 @@ fn short_hydrostatic_run_writes_everything() {
     }
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn initial_file_relative_to_the_case_is_read_copied_and_resumable() {
+    let dir = tmpdir("initial");
+    // a 10 × 10 periodic box; the file gives u and the flag of its 100 particles
+    let case = r#"
+[domain]
+min = [0.0, 0.0]
+max = [0.1, 0.1]
+periodic = [true, true]
+[particles]
+spacing = 0.01
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.1, 0.1]
+[physics]
+c = 10.0
+gravity = [0.0, 0.0]
+[sph]
+kernel = "wendland-c2"
+neighbours = 21
+[pressure]
+model = "tait"
+[time]
+end = 0.002
+[initial]
+file = "fields.csv"
+"#;
+    let path = write_case(&dir, case);
+    let mut csv = String::from("# a shear wave\nu, flag\n");
+    for k in 0..100 {
+        let y = (k / 10) as f64 * 0.01 + 0.005;
+        csv.push_str(&format!("{:.17e},{}\n", 0.1 * (2.0 * std::f64::consts::PI * y / 0.1).sin(), k % 3));
+    }
+    std::fs::write(dir.join("fields.csv"), &csv).unwrap();
+    let out = dir.join("run");
+    let (code, _, err) = sphi(&[path.to_str().unwrap(), "--quiet", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let h5 = out.join("particles.h5");
+    let fields = sphi_cli::output::read_snapshot(&h5, "snapshot_000000").unwrap();
+    let get = |name: &str| fields.iter().find(|(n, _)| n == name).map(|(_, d)| d).unwrap();
+    let sphi_cli::output::FieldData::F64(_, vel) = get("velocity") else { panic!() };
+    let sphi_cli::output::FieldData::I32(_, flag) = get("flag") else { panic!() };
+    for k in 0..100 {
+        let y = (k / 10) as f64 * 0.01 + 0.005;
+        assert_eq!(vel[2 * k], 0.1 * (2.0 * std::f64::consts::PI * y / 0.1).sin(), "u of particle {k}");
+        assert_eq!(flag[k], (k % 3) as i32);
+    }
+    // the run keeps a copy, which its case.toml names, so a resume finds it
+    assert_eq!(std::fs::read_to_string(out.join("initial.csv")).unwrap(), csv);
+    std::fs::remove_file(dir.join("fields.csv")).unwrap();
+    let (code, _, err) = sphi(&["resume", out.to_str().unwrap(), "--quiet", "--set", "time.end=0.004"]);
+    assert_eq!(code, 0, "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -54,6 +54,20 @@ pub struct Case {
     pub output: Output,
     #[serde(default)]
     pub guards: GuardSpec,
+    #[serde(default)]
+    pub initial: Initial,
+}
+
+/// User-defined initial fields or particle layout, from a file (CSV with a header row, or
+/// HDF5 with one 1-D dataset per column): columns `u`, `v`, `p`, `rho`, `flag` set those
+/// fields of the fluid particles the blocks create, in set-up order; with columns `x` and
+/// `y` the file is the fluid particle layout itself (then no [[fluid]] blocks).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Initial {
+    /// path, relative to the case file's directory
+    #[serde(default)]
+    pub file: Option<String>,
 }
 
 fn two() -> usize {
@@ -141,6 +155,13 @@ pub struct Physics {
     pub heat_capacity_ratio: f64,
     #[serde(default = "d_gravity")]
     pub gravity: [f64; 2],
+    /// a constant acceleration in addition to gravity (m/s²), e.g. to drive a channel flow
+    #[serde(default)]
+    pub body_force: [f64; 2],
+    /// a time-dependent acceleration added to `body_force`: rows [t, a_x, a_y], t
+    /// increasing, interpolated linearly and held at the end values outside the table
+    #[serde(default)]
+    pub body_force_table: Vec<[f64; 3]>,
     /// sound speed c (m/s); or give `mach` and `u_ref` (2.40): c = u_ref / mach
     #[serde(default)]
     pub c: Option<f64>,
@@ -159,6 +180,8 @@ impl Default for Physics {
             gamma: d_gamma(),
             heat_capacity_ratio: 1.0,
             gravity: d_gravity(),
+            body_force: [0.0; 2],
+            body_force_table: Vec::new(),
             c: None,
             mach: None,
             u_ref: None,
@@ -217,6 +240,18 @@ pub struct Sph {
     /// divide ∇w and ∇φ_n by their moments on the initial lattice (linear fields exact)
     #[serde(default)]
     pub lattice_correction: bool,
+    /// particle shifting coefficient A of δr = −A h |u| Δt ∇C (Lind et al. 2012,
+    /// Skillen et al. 2013); 0 = off, 2 is the usual value
+    #[serde(default)]
+    pub shifting: f64,
+    /// completeness below which a particle (at a free surface) is shifted along the
+    /// surface only
+    #[serde(default = "d_shift_surface")]
+    pub shifting_surface: f64,
+}
+
+fn d_shift_surface() -> f64 {
+    0.95
 }
 
 impl Default for Sph {
@@ -233,6 +268,8 @@ impl Default for Sph {
             motion: d_motion(),
             surface_fallback: 0.0,
             lattice_correction: false,
+            shifting: 0.0,
+            shifting_surface: d_shift_surface(),
         }
     }
 }
@@ -506,8 +543,36 @@ impl Case {
         if span / dx > 1e5 {
             return Err(invalid("particles.spacing", format!("{dx} gives more than 1e5 particles along the domain")));
         }
-        if self.fluid.is_empty() {
-            return Err(invalid("fluid", "at least one [[fluid]] block is needed"));
+        for k in 0..2 {
+            if d.periodic[k] {
+                // the lattice domain.min + (i + ½)Δx must close up across the seam
+                let cells = (d.max[k] - d.min[k]) / dx;
+                if (cells - cells.round()).abs() > 1e-6 * cells.max(1.0) {
+                    return Err(invalid(
+                        "domain.periodic",
+                        format!("a periodic axis must be a whole number of spacings long: {} m / {dx} m = {cells}", d.max[k] - d.min[k]),
+                    ));
+                }
+            }
+        }
+        match &self.initial.file {
+            None if self.fluid.is_empty() => {
+                return Err(invalid("fluid", "at least one [[fluid]] block (or an initial.file with x, y) is needed"));
+            }
+            Some(f) if f.trim().is_empty() => return Err(invalid("initial.file", "is empty")),
+            _ => {}
+        }
+        for k in 0..2 {
+            finite("physics.body_force", self.physics.body_force[k])?;
+        }
+        let table = &self.physics.body_force_table;
+        for (r, row) in table.iter().enumerate() {
+            for v in row {
+                finite(&format!("physics.body_force_table[{r}]"), *v)?;
+            }
+            if r > 0 && row[0] <= table[r - 1][0] {
+                return Err(invalid(format!("physics.body_force_table[{r}]"), "times must increase from row to row"));
+            }
         }
         for (b, f) in self.fluid.iter().enumerate() {
             let key = format!("fluid[{b}]");
@@ -583,6 +648,14 @@ impl Case {
         }
         if s.order > 7 {
             return Err(invalid("sph.order", format!("must be at most 7, got {}", s.order)));
+        }
+        nonneg("sph.shifting", s.shifting)?;
+        if s.shifting > 20.0 {
+            return Err(invalid("sph.shifting", format!("{} is far above the usual 1–5", s.shifting)));
+        }
+        nonneg("sph.shifting_surface", s.shifting_surface)?;
+        if s.shifting_surface > 1.0 {
+            return Err(invalid("sph.shifting_surface", format!("must be in [0, 1], got {}", s.shifting_surface)));
         }
         nonneg("sph.surface_fallback", s.surface_fallback)?;
         if s.surface_fallback > 1.0 {

@@ -148,10 +148,46 @@ pub fn continuity_and_pressure<const D: usize>(world: &mut World<D>) {
             let mu = prm.nu * rho_i;
             *sigma = (*grad + grad.transpose()) * mu - Matrix::<D>::identity() * (2.0 / 3.0 * mu * grad.trace());
         });
+    wall_stress(world);
+}
+
+/// The walls' σ: the fluid's continued into the wall, a Shepard average over the fluid
+/// neighbours (as the wall pressure is). Without it D(μ,σ|φ) (5.22) next to a wall is the
+/// one-sided sum σ_i Σ_fluid ∇φ dΩ, a spurious force ∝ σ/h along the wall that feeds the
+/// shear it comes from (a channel flow then accelerates forwards at one wall and
+/// backwards at the other; docs/THEORY.md, "Walls").
+fn wall_stress<const D: usize>(world: &mut World<D>) {
+    let h = world.params.h;
+    let (pt, per, table, nl) = (&world.particles, &world.periodic, &world.table, &world.neighbours);
+    let r = &mut world.rates;
+    let sigma = &r.sigma;
+    r.sigma_wall.par_iter_mut().enumerate().for_each(|(i, sw)| {
+        *sw = Matrix::<D>::zeros();
+        if !pt.kind[i].is_boundary() || pt.dry[i] {
+            return;
+        }
+        let mut wsum = 0.0;
+        for &j in nl.of(i) {
+            let j = j as usize;
+            if pt.kind[j].is_fluid() {
+                let w = table.eval(per.displacement(&pt.pos[i], &pt.pos[j]).norm() / h).w;
+                *sw += sigma[j] * w;
+                wsum += w;
+            }
+        }
+        if wsum > 0.0 {
+            *sw /= wsum;
+        }
+    });
+    for i in 0..pt.len() {
+        if pt.kind[i].is_boundary() {
+            r.sigma[i] = r.sigma_wall[i];
+        }
+    }
 }
 
 /// Pass B: the momentum equation (5.31) without the stray G(σ|φ):
-/// ρ du/dt = −G(p|φ) + D(μ,σ|φ) + ρ g, plus the wall force and optional artificial viscosity.
+/// ρ du/dt = −G(p|φ) + D(μ,σ|φ) + ρ (g + body force), plus the wall force and optional artificial viscosity.
 pub fn momentum<const D: usize>(world: &mut World<D>) {
     let prm = &world.params;
     let h = prm.h;
@@ -161,6 +197,7 @@ pub fn momentum<const D: usize>(world: &mut World<D>) {
     let pt = &world.particles;
     let ctx = Ctx { pt, per: &world.periodic, table: &world.table, h, inv_hd1, fallback: prm.surface_fallback };
     let av = prm.artificial_viscosity;
+    let body = prm.gravity + prm.body_force_at(world.eval_time);
     let r = &mut world.rates;
     let sigma = &r.sigma;
     r.acc.par_iter_mut().zip(r.wall_force.par_iter_mut()).enumerate().for_each(|(i, (acc, fw))| {
@@ -186,10 +223,8 @@ pub fn momentum<const D: usize>(world: &mut World<D>) {
             // (5.20)
             let (pi_g, pj_g) = if prm.clamp_tension { (p_i.max(0.0), pt.p[j].max(0.0)) } else { (p_i, pt.p[j]) };
             g += gphi * ((pi_g / rho_i * rs_j + pj_g / rho_j * rs_i) * vol);
-            // (5.22); boundary particles carry no deviatoric stress
-            if pt.kind[j].is_fluid() {
-                ds += (sigma[i] * (rs_j / rho_i) + sigma[j] * (rs_i / rho_j)) * gphi * vol;
-            }
+            // (5.22); a boundary particle carries the fluid's stress continued into the wall
+            ds += (sigma[i] * (rs_j / rho_i) + sigma[j] * (rs_i / rho_j)) * gphi * vol;
             let du = pt.vel[i] - pt.vel[j];
             if av > 0.0 {
                 let vr = du.dot(&dx);
@@ -206,6 +241,6 @@ pub fn momentum<const D: usize>(world: &mut World<D>) {
             }
         }
         *fw = f_wall;
-        *acc = (ds - g) / rho_i + prm.gravity + a_av + f_wall / pt.mass[i];
+        *acc = (ds - g) / rho_i + body + a_av + f_wall / pt.mass[i];
     });
 }

@@ -38,6 +38,8 @@ pub fn quiet_params<const D: usize>(dx: f64, h: f64, c: f64) -> Params<D> {
         artificial_all_pairs: false,
         motion: Motion::Defiltered,
         surface_fallback: 0.0,
+        shifting: 0.0,
+        shifting_surface: 0.95,
         wall: WallParams {
             force: WallForce::None,
             ks: 0.0,
@@ -49,6 +51,8 @@ pub fn quiet_params<const D: usize>(dx: f64, h: f64, c: f64) -> Params<D> {
         },
         dt: TimeStep { fixed: Some(0.1 * dx / c), cfl: 0.1, viscous: 0.125, thermal: 0.25, force: 0.25, min: 0.0 },
         guards: crate::params::Guards::none(),
+        body_force: Vector::<D>::zeros(),
+        body_force_table: Vec::new(),
     }
 }
 

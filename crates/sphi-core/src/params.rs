@@ -163,12 +163,37 @@ pub struct Params<const D: usize> {
     /// particles whose kernel completeness is below this use φ_0 = w instead of φ_n
     /// (0 = never): the deconvolution assumes a full support (the surface term of (5.15))
     pub surface_fallback: f64,
+    /// particle shifting coefficient A (0 = off), see [`crate::shifting`]
+    pub shifting: f64,
+    /// completeness below which shifting is along the free surface only
+    pub shifting_surface: f64,
     pub wall: WallParams,
     pub dt: TimeStep,
     pub guards: Guards<D>,
+    /// constant acceleration in addition to gravity
+    pub body_force: Vector<D>,
+    /// time-dependent acceleration added to it: (t, a), t increasing
+    pub body_force_table: Vec<(f64, Vector<D>)>,
 }
 
 impl<const D: usize> Params<D> {
+    /// The body force (acceleration besides gravity) at time t: the constant part plus the
+    /// table interpolated linearly, held at its end values outside it.
+    pub fn body_force_at(&self, t: f64) -> Vector<D> {
+        let tab = &self.body_force_table;
+        let var = match (tab.first(), tab.last()) {
+            (Some(first), _) if t <= first.0 => first.1,
+            (_, Some(last)) if t >= last.0 => last.1,
+            (Some(_), Some(_)) => {
+                let k = tab.partition_point(|r| r.0 <= t);
+                let ((t0, a0), (t1, a1)) = (tab[k - 1], tab[k]);
+                a0 + (a1 - a0) * ((t - t0) / (t1 - t0))
+            }
+            _ => Vector::<D>::zeros(),
+        };
+        self.body_force + var
+    }
+
     /// Pressure from density for the EOS models.
     pub fn eos(&self, rho: f64) -> f64 {
         match self.pressure {

@@ -3,6 +3,7 @@
 
 use crate::case::{Case, CaseError, InitialPressure, Side};
 use crate::filter::{ConvolutionFilter, DeconvolutionFilter};
+use crate::initial::InitialFields;
 use crate::kernel::{max_order, KernelSpec};
 use crate::kernel_table::KernelTable;
 use crate::neighbours::Periodicity;
@@ -75,8 +76,66 @@ impl Polyline {
     }
 }
 
-/// Build the world a case describes.
+/// The fluid particles of a layout, or the fields given for the blocks' particles.
+fn apply_initial(p: &mut Particles<2>, init: &InitialFields, case: &Case, params: &Params<2>, walls: &[(usize, Polyline, f64)]) -> Result<(), CaseError> {
+    let dx = case.particles.spacing;
+    let n = init.len().unwrap_or(0);
+    if init.is_layout() {
+        let (xs, ys) = (init.x.as_deref().unwrap_or(&[]), init.y.as_deref().unwrap_or(&[]));
+        let d = &case.domain;
+        for k in 0..n {
+            let x = Vector::<2>::new(xs[k], ys[k]);
+            if (0..2).any(|a| x[a] < d.min[a] || x[a] > d.max[a]) {
+                return Err(invalid("initial.file", format!("row {k}: particle ({}, {}) is outside the domain", x[0], x[1])));
+            }
+            if let Some((w, _, _)) = walls.iter().find(|(_, wall, thick)| wall.in_solid(&x, *thick).is_some()) {
+                return Err(invalid("initial.file", format!("row {k}: particle ({}, {}) is inside wall[{w}]", x[0], x[1])));
+            }
+            p.push(x, Vector::<2>::zeros(), case.physics.rho0, 0.0, 0.0, Kind::Fluid, 0);
+        }
+    } else if n != p.len() {
+        return Err(invalid("initial.file", format!("{n} rows, but the [[fluid]] blocks make {} fluid particles", p.len())));
+    }
+    let first = p.len() - n;
+    let get = |c: &Option<Vec<f64>>, k: usize| c.as_ref().map(|c| c[k]);
+    for k in 0..n {
+        let i = first + k;
+        if let Some(u) = get(&init.u, k) {
+            p.vel[i][0] = u;
+        }
+        if let Some(v) = get(&init.v, k) {
+            p.vel[i][1] = v;
+        }
+        match (get(&init.p, k), get(&init.rho, k)) {
+            (Some(pr), Some(rho)) => (p.p[i], p.rho[i]) = (pr, rho),
+            (Some(pr), None) => (p.p[i], p.rho[i]) = (pr, params.density_of(pr)),
+            (None, Some(rho)) => (p.p[i], p.rho[i]) = (params.eos(rho), rho),
+            (None, None) => {}
+        }
+        if let Some(f) = &init.flag {
+            p.flag[i] = f[k];
+        }
+        p.mass[i] = p.rho[i] * dx * dx;
+        (p.rho_s[i], p.p_s[i], p.vel_s[i]) = (p.rho[i], p.p[i], p.vel[i]);
+    }
+    Ok(())
+}
+
+/// Build the world a case describes (a case with `initial.file` needs [`build_with`]).
 pub fn build(case: &Case) -> Result<World<2>, CaseError> {
+    build_with(case, None)
+}
+
+/// Build the world a case describes, with the user-defined initial fields or particle
+/// layout its `initial.file` holds (read by the caller; see [`crate::initial`]).
+pub fn build_with(case: &Case, init: Option<&InitialFields>) -> Result<World<2>, CaseError> {
+    match (&case.initial.file, init) {
+        (Some(f), None) => return Err(invalid("initial.file", format!("{f} has not been read (sphi and the Python module read it)"))),
+        (_, Some(i)) if i.is_layout() && !case.fluid.is_empty() => {
+            return Err(invalid("initial.file", "it gives a particle layout (columns x, y): remove the [[fluid]] blocks".into()));
+        }
+        _ => {}
+    }
     let dx = case.particles.spacing;
     let s = &case.sph;
     let spec = KernelSpec::from_name(&s.kernel, s.p, s.cutoff).map_err(|e| invalid("sph.kernel", e.to_string()))?;
@@ -122,6 +181,8 @@ pub fn build(case: &Case) -> Result<World<2>, CaseError> {
         artificial_all_pairs: case.viscosity.artificial_all_pairs,
         motion: s.motion,
         surface_fallback: s.surface_fallback,
+        shifting: s.shifting,
+        shifting_surface: s.shifting_surface,
         wall: WallParams {
             force: case.boundary.force,
             ks: case.boundary.ks,
@@ -147,6 +208,8 @@ pub fn build(case: &Case) -> Result<World<2>, CaseError> {
             min_neighbours: case.guards.min_neighbours,
             too_few_neighbours: case.guards.too_few_neighbours,
         },
+        body_force: Vector::<2>::new(ph.body_force[0], ph.body_force[1]),
+        body_force_table: ph.body_force_table.iter().map(|r| (r[0], Vector::<2>::new(r[1], r[2]))).collect(),
     };
     let lo = Vector::<2>::new(case.domain.min[0], case.domain.min[1]);
     let lattice = |i: i64, j: i64| lo + Vector::<2>::new((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
@@ -197,6 +260,9 @@ pub fn build(case: &Case) -> Result<World<2>, CaseError> {
             }
         }
     }
+    if let Some(init) = init {
+        apply_initial(&mut p, init, case, &params, &walls)?;
+    }
     if p.is_empty() {
         return Err(invalid("fluid", "the fluid blocks contain no particle at this spacing".into()));
     }
@@ -222,6 +288,11 @@ pub fn build(case: &Case) -> Result<World<2>, CaseError> {
         for j in j0..=j1 {
             for i in i0..=i1 {
                 let x = lattice(i, j);
+                // on a periodic axis the lattice inside the box is all there is: a wall drawn
+                // across the box would otherwise add columns beyond the seam
+                if (0..2).any(|a| case.domain.periodic[a] && (x[a] < case.domain.min[a] || x[a] >= case.domain.max[a])) {
+                    continue;
+                }
                 if let Some(n) = wall.in_solid(&x, *thick) {
                     if taken.insert((i, j)) {
                         p.push(x, Vector::<2>::zeros(), ph.rho0, 0.0, mb, Kind::FixedBoundary, 0);

@@ -60,8 +60,10 @@ pub struct Rates<const D: usize> {
     pub div_u: Vec<f64>,
     /// ∇u, rows = components of u
     pub grad_u: Vec<Matrix<D>>,
-    /// deviatoric stress σ (2.10)
+    /// deviatoric stress σ (2.10); for boundary particles the fluid's, continued into the wall
     pub sigma: Vec<Matrix<D>>,
+    /// scratch for the walls' σ (kept for its capacity)
+    pub(crate) sigma_wall: Vec<Matrix<D>>,
     /// boundary force on each fluid particle (for the boundary work (6.12))
     pub wall_force: Vec<Vector<D>>,
 }
@@ -74,6 +76,7 @@ impl<const D: usize> Rates<D> {
         self.div_u.resize(n, 0.0);
         self.grad_u.resize(n, Matrix::<D>::zeros());
         self.sigma.resize(n, Matrix::<D>::zeros());
+        self.sigma_wall.resize(n, Matrix::<D>::zeros());
         self.wall_force.resize(n, Vector::<D>::zeros());
     }
 }
@@ -99,6 +102,9 @@ pub struct World<const D: usize> {
     search: Box<dyn NeighbourSearch<D>>,
     saved: Saved<D>,
     pub time: f64,
+    /// the time of the state being evaluated (t, or t + Δt/2 in the predictor–corrector's
+    /// middle evaluation): time-dependent forcing is taken there
+    pub eval_time: f64,
     pub step: u64,
     /// the last Δt taken
     pub dt: f64,
@@ -112,6 +118,8 @@ pub struct World<const D: usize> {
     /// particles removed by each [`Guard`] over the whole run
     pub removed: [u64; 2],
     keep: Vec<bool>,
+    /// per-particle shifts of the last step (kept for the capacity)
+    pub(crate) shifts: Vec<crate::shifting::Shift<D>>,
 }
 
 impl<const D: usize> World<D> {
@@ -134,6 +142,7 @@ impl<const D: usize> World<D> {
             search,
             saved: Saved::default(),
             time: 0.0,
+            eval_time: 0.0,
             step: 0,
             dt: 0.0,
             boundary_work: 0.0,
@@ -141,6 +150,7 @@ impl<const D: usize> World<D> {
             removals: Vec::new(),
             removed: [0; 2],
             keep: Vec::new(),
+            shifts: Vec::new(),
         };
         w.rates.resize(n);
         w
@@ -277,6 +287,7 @@ impl<const D: usize> World<D> {
         // predictor: y½ = y0 + Δt/2 f(y0)   (rates of the last evaluation are f(y0))
         self.advance_from_saved(0.5 * dt);
         self.place_moving_boundaries(t0 + 0.5 * dt);
+        self.eval_time = t0 + 0.5 * dt;
         self.evaluate();
         // corrector: y½ = y0 + Δt/2 f(y½)
         self.advance_from_saved(0.5 * dt);
@@ -318,7 +329,9 @@ impl<const D: usize> World<D> {
             self.restore_saved(t0, work0, dt0);
             return Err(e);
         }
+        crate::shifting::shift(self, dt);
         self.guard_escaped()?;
+        self.eval_time = self.time;
         // rates at the new state: the next step's predictor and the diagnostics use them
         self.evaluate();
         if self.guard_neighbours()? {
@@ -338,6 +351,7 @@ impl<const D: usize> World<D> {
         self.step -= 1;
         self.boundary_work = work0;
         self.dt = dt0;
+        self.eval_time = t0;
         self.evaluate();
     }
 

@@ -371,6 +371,35 @@ fn read_snapshot<'py>(py: Python<'py>, path: &str, group: &str) -> PyResult<Boun
     Ok(d)
 }
 
+/// The fluid particles of a case after set-up (blocks or layout, initial fields applied),
+/// in set-up order: position and velocity (N×2), x, y, pressure, density, mass, flag.
+#[pyfunction]
+fn case_particles<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDict>> {
+    let case = sphi_core::case::Case::from_toml_str(text, &[]).map_err(case_err)?;
+    let init = match &case.initial.file {
+        Some(f) => Some(sphi_cli::initial::load(std::path::Path::new(f)).map_err(case_err)?),
+        None => None,
+    };
+    let w = sphi_core::setup::build_with(&case, init.as_ref()).map_err(case_err)?;
+    let p = &w.particles;
+    let fluid: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i].is_fluid()).collect();
+    let n = fluid.len();
+    let col = |f: &dyn Fn(usize) -> f64| -> Vec<f64> { fluid.iter().map(|&i| f(i)).collect() };
+    let pair = |f: &dyn Fn(usize) -> [f64; 2]| -> Vec<f64> { fluid.iter().flat_map(|&i| f(i)).collect() };
+    let d = PyDict::new(py);
+    let arr2 = |v: Vec<f64>| numpy::ndarray::Array::from_shape_vec((n, 2), v).map(|a| a.into_pyarray(py)).map_err(err);
+    d.set_item("position", arr2(pair(&|i| [p.pos[i][0], p.pos[i][1]]))?)?;
+    d.set_item("velocity", arr2(pair(&|i| [p.vel[i][0], p.vel[i][1]]))?)?;
+    d.set_item("x", col(&|i| p.pos[i][0]).into_pyarray(py))?;
+    d.set_item("y", col(&|i| p.pos[i][1]).into_pyarray(py))?;
+    d.set_item("pressure", col(&|i| p.p[i]).into_pyarray(py))?;
+    d.set_item("density", col(&|i| p.rho[i]).into_pyarray(py))?;
+    d.set_item("mass", col(&|i| p.mass[i]).into_pyarray(py))?;
+    let flag: Vec<i32> = fluid.iter().map(|&i| p.flag[i]).collect();
+    d.set_item("flag", flag.into_pyarray(py))?;
+    Ok(d)
+}
+
 #[pymodule]
 fn _sphi(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", sphi_core::VERSION)?;
@@ -388,6 +417,7 @@ fn _sphi(m: &Bound<'_, PyModule>) -> PyResult<()> {
         wrap_pyfunction!(toml_to_dict, m)?,
         wrap_pyfunction!(run_case, m)?,
         wrap_pyfunction!(resume_case, m)?,
+        wrap_pyfunction!(case_particles, m)?,
         wrap_pyfunction!(snapshot_index, m)?,
         wrap_pyfunction!(read_snapshot, m)?,
     ] {

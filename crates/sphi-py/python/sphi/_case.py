@@ -3,9 +3,17 @@
 from __future__ import annotations
 
 import os
-from typing import Any, Union
+import shutil
+import tempfile
+import weakref
+from typing import Any, Mapping, Optional, Union
+
+import numpy as np
 
 from . import _sphi
+
+#: the columns of user-defined initial fields (docs/CASES.md, "Initial fields")
+INITIAL_COLUMNS = ("x", "y", "u", "v", "p", "rho", "flag")
 
 CaseError = _sphi.CaseError
 
@@ -40,14 +48,69 @@ class Case:
         return cls(text)
 
     @classmethod
-    def from_dict(cls, d: dict) -> "Case":
+    def from_dict(cls, d: dict, initial: Optional[Mapping[str, Any]] = None) -> "Case":
         """A case from nested dicts in the structure of the TOML file::
 
             sphi.Case.from_dict({"domain": {"min": [0, 0], "max": [1, 1]}, ...})
+
+        ``initial`` is a particle layout and its fields (arrays ``x``, ``y`` and any of
+        ``u``, ``v``, ``p``, ``rho``, ``flag``) for a case without ``fluid`` blocks; see
+        :meth:`set_initial`.
         """
         c = cls.__new__(cls)
+        if initial is not None:
+            d = dict(d)
+            d["initial"] = {"file": c._write_initial(initial)}
         c._text = _sphi.case_from_dict(d)
         return c
+
+    def particles(self) -> dict:
+        """The fluid particles after set-up, in set-up order, as numpy arrays: ``position``
+        and ``velocity`` (N×2), ``x``, ``y``, ``pressure``, ``density``, ``mass``, ``flag``.
+        Arrays for :meth:`set_initial` are indexed the same way::
+
+            xy = case.particles()["position"]
+            case.set_initial(u=-np.sin(2*np.pi*xy[:, 1]), v=np.sin(2*np.pi*xy[:, 0]))
+        """
+        return _sphi.case_particles(self._text)
+
+    def set_initial(self, **columns: Any) -> "Case":
+        """User-defined initial fields: one array per field, ``u``, ``v`` (velocity), ``p``,
+        ``rho``, ``flag``, each as long as :meth:`particles` (where only one of p and ρ is
+        given, the other follows from the equation of state; the mass is ρ Δx²). With ``x``
+        and ``y`` the arrays are the fluid particles themselves, replacing the case's
+        ``fluid`` blocks. Lengths, NaN and particles outside the domain raise
+        :class:`sphi.CaseError`; the case is then unchanged. The arrays go to a CSV file
+        that ``initial.file`` names and a run copies into its directory."""
+        path = self._write_initial(columns)
+        sets = [f"initial.file={_sphi.toml_literal(path)}"]
+        if "x" in columns:
+            sets.append("fluid=[]")
+        text = _sphi.case_normalize(self._text, sets)
+        _sphi.case_particles(text)  # lengths and positions are checked at set-up
+        self._text = text
+        return self
+
+    def _write_initial(self, columns: Mapping[str, Any]) -> str:
+        unknown = sorted(set(columns) - set(INITIAL_COLUMNS))
+        if unknown:
+            raise CaseError(f"`initial`: unknown column(s) {', '.join(unknown)} (known: {', '.join(INITIAL_COLUMNS)})")
+        if not columns:
+            raise CaseError("`initial`: give at least one column")
+        names = [k for k in INITIAL_COLUMNS if k in columns]
+        arrays = [np.asarray(columns[k], dtype=float).ravel() for k in names]
+        lengths = {len(a) for a in arrays}
+        if len(lengths) != 1:
+            raise CaseError(f"`initial`: the arrays differ in length: {dict(zip(names, map(len, arrays)))}")
+        tmp = getattr(self, "_tmpdir", None)
+        if tmp is None:
+            tmp = self._tmpdir = tempfile.mkdtemp(prefix="sphi-initial-")
+            weakref.finalize(self, shutil.rmtree, tmp, True)
+        self._initial_count = getattr(self, "_initial_count", 0) + 1
+        path = os.path.join(tmp, f"initial{self._initial_count}.csv")
+        # 17 significant digits: the doubles come back bit for bit
+        np.savetxt(path, np.column_stack(arrays), delimiter=",", header=",".join(names), comments="", fmt="%.17g")
+        return path
 
     def set(self, key: str, value: Any) -> "Case":
         """Set one value by dotted key (array entries by index: ``"probe.0.at"``); returns

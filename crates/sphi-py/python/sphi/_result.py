@@ -157,12 +157,13 @@ def run(
         raise TypeError("run() needs a case (a sphi.Case or a case file) or resume=RUN_DIR")
     if not isinstance(case, Case):
         case = Case.from_toml(case)
-    else:
-        case = Case.from_str(case.to_toml())
+    # a copy, so that overrides leave the caller's case alone; `case` stays referenced
+    # until the run ends (it owns the temporary file of set_initial's arrays)
+    this = Case.from_str(case.to_toml())
     for k, v in (overrides or {}).items():
-        case.set(k, v)
-    d = case.to_dict()
+        this.set(k, v)
+    d = this.to_dict()
     if out is None:
         out = d.get("output", {}).get("dir") or os.path.join("runs", d.get("name", "run"))
-    _sphi.run_case(case.to_toml(), os.fspath(out), progress)
+    _sphi.run_case(this.to_toml(), os.fspath(out), progress)
     return Result(out)

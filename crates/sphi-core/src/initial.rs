@@ -1,0 +1,93 @@
+//! User-defined initial fields and particle layouts (`initial.file`, or arrays from Python).
+//! The caller reads the file (no I/O here); [`crate::setup::build_with`] applies it.
+//!
+//! Two modes, by the columns present:
+//! * without `x`, `y`: the columns set fields of the fluid particles the `[[fluid]]` blocks
+//!   create, one value per particle in set-up order (the order `sphi.Case.particles()`
+//!   lists them);
+//! * with `x`, `y`: the columns are the fluid particles themselves (no blocks then).
+//!
+//! Where only one of p and ρ is given, the other follows from the equation of state, so
+//! they start consistent; the mass is ρ Δx² (each particle stands for a Δx × Δx cell).
+
+use crate::case::CaseError;
+
+/// Per-particle columns; every present column has the same length.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct InitialFields {
+    pub x: Option<Vec<f64>>,
+    pub y: Option<Vec<f64>>,
+    pub u: Option<Vec<f64>>,
+    pub v: Option<Vec<f64>>,
+    pub p: Option<Vec<f64>>,
+    pub rho: Option<Vec<f64>>,
+    pub flag: Option<Vec<i32>>,
+}
+
+/// The column names a file may have.
+pub const COLUMNS: [&str; 7] = ["x", "y", "u", "v", "p", "rho", "flag"];
+
+fn bad(msg: impl Into<String>) -> CaseError {
+    CaseError::Invalid { key: "initial.file".into(), msg: msg.into() }
+}
+
+impl InitialFields {
+    /// From named columns (as read from a CSV or HDF5 file). Unknown or repeated names,
+    /// unequal lengths, non-finite values and non-integer flags are errors.
+    pub fn from_columns(cols: Vec<(String, Vec<f64>)>) -> Result<Self, CaseError> {
+        let mut f = InitialFields::default();
+        let mut len = None;
+        for (name, v) in cols {
+            let n = *len.get_or_insert(v.len());
+            if v.len() != n {
+                return Err(bad(format!("column `{name}` has {} values, the first column {n}", v.len())));
+            }
+            if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+                return Err(bad(format!("column `{name}`, row {k}: {} is not a finite number", v[k])));
+            }
+            let slot = match name.as_str() {
+                "x" => &mut f.x,
+                "y" => &mut f.y,
+                "u" => &mut f.u,
+                "v" => &mut f.v,
+                "p" => &mut f.p,
+                "rho" => &mut f.rho,
+                "flag" => {
+                    if let Some(k) = v.iter().position(|x| x.fract() != 0.0 || x.abs() > i32::MAX as f64) {
+                        return Err(bad(format!("column `flag`, row {k}: {} is not an integer", v[k])));
+                    }
+                    if f.flag.is_some() {
+                        return Err(bad("column `flag` appears twice"));
+                    }
+                    f.flag = Some(v.iter().map(|&x| x as i32).collect());
+                    continue;
+                }
+                other => return Err(bad(format!("unknown column `{other}` (known: {})", COLUMNS.join(", ")))),
+            };
+            if slot.is_some() {
+                return Err(bad(format!("column `{name}` appears twice")));
+            }
+            *slot = Some(v);
+        }
+        if f.x.is_some() != f.y.is_some() {
+            return Err(bad("a particle layout needs both columns `x` and `y`"));
+        }
+        if let Some(k) = f.rho.as_ref().and_then(|r| r.iter().position(|&x| x <= 0.0)) {
+            return Err(bad(format!("column `rho`, row {k}: density must be positive")));
+        }
+        if len == Some(0) {
+            return Err(bad("the columns are empty"));
+        }
+        Ok(f)
+    }
+
+    /// Number of rows (None if there is no column).
+    pub fn len(&self) -> Option<usize> {
+        [&self.x, &self.y, &self.u, &self.v, &self.p, &self.rho].iter().find_map(|c| c.as_ref().map(|c| c.len())).or(self.flag.as_ref().map(|f| f.len()))
+    }
+
+    /// Is this a particle layout (x and y given)?
+    pub fn is_layout(&self) -> bool {
+        self.x.is_some()
+    }
+}
