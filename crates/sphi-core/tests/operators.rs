@@ -160,6 +160,30 @@ fn thread_count_does_not_change_results() {
     assert!(a == b, "results differ between 1 and 2 threads");
 }
 
+/// The same with everything a case can switch on: walls (extrapolated pressure, wall stress,
+/// damped force, dry particles), the pressure equation with its diffusion, δ-SPH, artificial
+/// viscosity, the surface fallback, n = 1, shifting, and the adaptive Δt.
+#[test]
+fn thread_count_does_not_change_a_full_case() {
+    let text = include_str!("../../../cases/hydrostatic.toml");
+    let sets: Vec<String> = ["sph.order=1", "sph.shifting=2.0", "physics.nu=1e-3"].iter().map(|s| s.to_string()).collect();
+    let case = sphi_core::case::Case::from_toml_str(text, &sets).unwrap();
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let mut w = sphi_core::setup::build(&case).unwrap();
+            for _ in 0..25 {
+                w.step().unwrap();
+            }
+            (w.particles.pos.clone(), w.particles.vel.clone(), w.particles.rho.clone(), w.particles.p.clone(), w.time)
+        })
+    };
+    let a = run(1);
+    let b = run(2);
+    assert!(a.1.iter().any(|v| v.norm() > 1e-4), "nothing moved");
+    assert!(a == b, "results differ between 1 and 2 threads");
+}
+
 /// δ-SPH density diffusion (Molteni & Colagrossi 2009) is δ h c ∇²ρ: exact for a quadratic
 /// density up to the lattice moment λ of ∇w.
 #[test]
