@@ -200,3 +200,47 @@ file = "fields.csv"
     assert_eq!(code, 0, "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn initial_file_as_hdf5_gives_a_particle_layout() {
+    let dir = tmpdir("initial-h5");
+    // 3 particles in a box without blocks, from an HDF5 file with x, y, v and an integer flag
+    let h5 = dir.join("layout.h5");
+    {
+        let f = hdf5::File::create(&h5).unwrap();
+        let put = |name: &str, v: &[f64]| f.new_dataset::<f64>().shape([v.len()]).create(name).unwrap().write_raw(v).unwrap();
+        put("x", &[0.02, 0.05, 0.08]);
+        put("y", &[0.05, 0.05, 0.05]);
+        put("v", &[0.0, 0.25, -0.5]);
+        f.new_dataset::<i32>().shape([3]).create("flag").unwrap().write_raw(&[7, -1, 2]).unwrap();
+    }
+    let case = r#"
+[domain]
+min = [0.0, 0.0]
+max = [0.1, 0.1]
+[particles]
+spacing = 0.01
+[physics]
+c = 10.0
+gravity = [0.0, 0.0]
+[time]
+end = 0.001
+[initial]
+file = "layout.h5"
+"#;
+    let path = write_case(&dir, case);
+    let out = dir.join("run");
+    let (code, _, err) = sphi(&[path.to_str().unwrap(), "--quiet", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let fields = sphi_cli::output::read_snapshot(&out.join("particles.h5"), "snapshot_000000").unwrap();
+    let get = |name: &str| fields.iter().find(|(n, _)| n == name).map(|(_, d)| d).unwrap();
+    let sphi_cli::output::FieldData::F64(shape, pos) = get("position") else { panic!() };
+    assert_eq!(shape, &vec![3, 2]);
+    assert_eq!(pos, &vec![0.02, 0.05, 0.05, 0.05, 0.08, 0.05]);
+    let sphi_cli::output::FieldData::F64(_, vel) = get("velocity") else { panic!() };
+    assert_eq!(vel, &vec![0.0, 0.0, 0.0, 0.25, 0.0, -0.5]);
+    let sphi_cli::output::FieldData::I32(_, flag) = get("flag") else { panic!() };
+    assert_eq!(flag, &vec![7, -1, 2]);
+    assert!(out.join("initial.h5").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
