@@ -75,7 +75,10 @@ def test_csv_and_summary(run_dir):
     assert len(rows) >= 4  # t = 0 and every 0.01 s
     with open(run_dir / "energy.csv") as fh:
         e = list(csv.DictReader(fh))
-    assert set(e[0]) == {"time", "kinetic", "potential", "boundary_work", "fluid_particles"}
+    assert set(e[0]) == {"time", "kinetic", "potential", "boundary_work", "fluid_particles", "tke", "dissipation", "enstrophy_power"}
+    # Σ m k̃ is a sum of squares (4.17); P_ω = −μ Σ ω² dΩ (7.22); ε̃ ≥ 0 for n = 0 (w' ≤ 0)
+    assert all(float(r["tke"]) >= 0 and float(r["enstrophy_power"]) <= 0 and float(r["dissipation"]) >= 0 for r in e)
+    assert float(e[-1]["tke"]) > 0
     s = json.loads((run_dir / "summary.json").read_text())
     assert s["status"] == "completed" and s["particles"]["fluid"] == 3000
     for key in ("steps", "simulated_time", "wall_time_s", "particle_steps_per_s", "threads", "sphi_version"):

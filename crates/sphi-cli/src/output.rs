@@ -77,6 +77,25 @@ pub struct RunOutput {
     /// bytes written to probes.csv and energy.csv (for checkpoints)
     probe_bytes: u64,
     energy_bytes: u64,
+    /// `output.reference_length`: √(g/H) and the divisor of each probe
+    nondim: Option<(f64, Vec<f64>)>,
+}
+
+/// √(g/H) and each probe's scale (ρ0 g H for pressures, H for lengths), if the case sets
+/// `output.reference_length` H.
+fn nondim(case: &sphi_core::case::Case) -> Option<(f64, Vec<f64>)> {
+    use sphi_core::case::ProbeKind;
+    let h = case.output.reference_length?;
+    let g = (case.physics.gravity[0].powi(2) + case.physics.gravity[1].powi(2)).sqrt();
+    let scales = case
+        .probe
+        .iter()
+        .map(|p| match p.kind {
+            ProbeKind::Point | ProbeKind::Wall => case.physics.rho0 * g * h,
+            ProbeKind::Gauge | ProbeKind::Front => h,
+        })
+        .collect();
+    Some(((g / h).sqrt(), scales))
 }
 
 fn io_err(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
@@ -113,12 +132,19 @@ impl RunOutput {
             header.push(',');
             header.push_str(&p.name);
         }
+        if case.output.reference_length.is_some() {
+            // t√(g/H), then each probe over ρ0 g H (pressures) or H (lengths)
+            header.push_str(",tstar");
+            for p in &case.probe {
+                header.push_str(&format!(",{}_star", p.name));
+            }
+        }
         header.push('\n');
         probes.write_all(header.as_bytes()).map_err(io_err(&ppath))?;
         probes.flush().map_err(io_err(&ppath))?;
         let epath = dir.join("energy.csv");
         let mut energy = std::io::BufWriter::new(std::fs::File::create(&epath).map_err(io_err(&epath))?);
-        let eheader = "time,kinetic,potential,boundary_work,fluid_particles\n";
+        let eheader = "time,kinetic,potential,boundary_work,fluid_particles,tke,dissipation,enstrophy_power\n";
         energy.write_all(eheader.as_bytes()).map_err(io_err(&epath))?;
         energy.flush().map_err(io_err(&epath))?;
         drop(h5);
@@ -130,6 +156,7 @@ impl RunOutput {
             last_step: None,
             probe_bytes: header.len() as u64,
             energy_bytes: eheader.len() as u64,
+            nondim: nondim(case),
         })
     }
 
@@ -180,6 +207,7 @@ impl RunOutput {
             last_step,
             probe_bytes: written.probe_bytes,
             energy_bytes: written.energy_bytes,
+            nondim: nondim(case),
         })
     }
 
@@ -195,6 +223,12 @@ impl RunOutput {
         for v in values {
             row.push_str(&format!(",{v:.9e}"));
         }
+        if let Some((rate, scales)) = &self.nondim {
+            row.push_str(&format!(",{:.9e}", t * rate));
+            for (v, s) in values.iter().zip(scales) {
+                row.push_str(&format!(",{:.9e}", v / s));
+            }
+        }
         row.push('\n');
         self.probes.write_all(row.as_bytes()).map_err(io_err(&path))?;
         self.probe_bytes += row.len() as u64;
@@ -204,13 +238,18 @@ impl RunOutput {
     pub fn energy_row(&mut self, w: &sphi_core::world::World<2>) -> Result<(), CliError> {
         use std::io::Write;
         let path = self.dir.join("energy.csv");
+        let turb = sphi_core::diagnostics::turbulence(w, eddy(w).as_deref());
+        let tot = sphi_core::diagnostics::turbulence_totals(w, &turb);
         let row = format!(
-            "{:.9e},{:.9e},{:.9e},{:.9e},{}\n",
+            "{:.9e},{:.9e},{:.9e},{:.9e},{},{:.9e},{:.9e},{:.9e}\n",
             w.time,
             w.kinetic_energy(),
             w.potential_energy(),
             w.boundary_work,
-            w.particles.count(sphi_core::particles::Kind::Fluid)
+            w.particles.count(sphi_core::particles::Kind::Fluid),
+            tot.tke,
+            tot.dissipation,
+            tot.enstrophy_power
         );
         self.energy.write_all(row.as_bytes()).map_err(io_err(&path))?;
         self.energy_bytes += row.len() as u64;
@@ -237,6 +276,15 @@ impl RunOutput {
         g.new_attr::<f64>().create("time").and_then(|a| a.write_scalar(&w.time)).map_err(&e)?;
         g.new_attr::<u64>().create("step").and_then(|a| a.write_scalar(&w.step)).map_err(&e)?;
         put_particles(&g, &w.particles, false).map_err(&e)?;
+        // turbulence diagnostics (4.15)–(4.19): per particle, zero on boundary particles
+        let turb = sphi_core::diagnostics::turbulence(w, eddy(w).as_deref());
+        let n = w.particles.len();
+        let put1 = |nm: &str, data: &[f64]| g.new_dataset::<f64>().shape([n]).create(nm).and_then(|d| d.write_raw(data));
+        put1("tke", &turb.tke).map_err(&e)?;
+        put1("dissipation", &turb.dissipation).map_err(&e)?;
+        put1("vorticity", &turb.vorticity).map_err(&e)?;
+        let sgs: Vec<f64> = turb.sgs.iter().flatten().copied().collect();
+        g.new_dataset::<f64>().shape([n, 3]).create("sgs").and_then(|d| d.write_raw(&sgs)).map_err(&e)?;
         drop(g);
         h5.close().map_err(&e)?;
         self.snapshots.push((w.time, w.step, w.particles.len()));
@@ -310,6 +358,11 @@ pub(crate) fn put_particles(g: &hdf5::Group, p: &sphi_core::particles::Particles
     Ok(())
 }
 
+/// The eddy viscosity of each particle in an LES run (for the dissipation diagnostic).
+fn eddy(w: &sphi_core::world::World<2>) -> Option<Vec<f64>> {
+    (w.params.smagorinsky > 0.0).then(|| w.rates.grad_u.iter().map(|g| sphi_core::dit::eddy_viscosity(&w.params, g)).collect())
+}
+
 /// The XDMF 3 index of all snapshots: a temporal collection of polyvertex grids whose
 /// arrays live in particles.h5 (ParaView: "Xdmf3ReaderT" / "XDMF Reader").
 pub fn xdmf(snaps: &[(f64, u64, usize)]) -> String {
@@ -333,6 +386,10 @@ pub fn xdmf(snaps: &[(f64, u64, usize)]) -> String {
             ("mass", "Scalar", 1, "Float"),
             ("kind", "Scalar", 1, "Int"),
             ("flag", "Scalar", 1, "Int"),
+            ("tke", "Scalar", 1, "Float"),
+            ("dissipation", "Scalar", 1, "Float"),
+            ("vorticity", "Scalar", 1, "Float"),
+            ("sgs", "Vector", 3, "Float"),
         ] {
             let dims = if comps == 1 { format!("{n}") } else { format!("{n} {comps}") };
             let prec = if nt == "Int" { 4 } else { 8 };

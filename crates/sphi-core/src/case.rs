@@ -327,6 +327,10 @@ pub struct Viscosity {
     /// damps the grid-scale velocity modes the two-pass D(μ,σ|φ) cannot see)
     #[serde(default)]
     pub artificial_all_pairs: bool,
+    /// Smagorinsky constant C_s: an eddy viscosity (C_s Δx)² |S| added to ν (the
+    /// explicit-LES baseline of Dalrymple & Rogers 2006, who use 0.12); 0 = off
+    #[serde(default)]
+    pub smagorinsky: f64,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -382,12 +386,20 @@ pub struct GuardSpec {
     pub min_neighbours: usize,
     #[serde(default = "d_stop")]
     pub too_few_neighbours: crate::params::GuardAction,
+    /// the run stops (it has blown up) once the guards have removed more than this
+    /// fraction of the fluid particles
+    #[serde(default = "d_max_removed")]
+    pub max_removed: f64,
 }
 
 impl Default for GuardSpec {
     fn default() -> Self {
-        GuardSpec { escaped: d_remove(), min_neighbours: 0, too_few_neighbours: d_stop() }
+        GuardSpec { escaped: d_remove(), min_neighbours: 0, too_few_neighbours: d_stop(), max_removed: d_max_removed() }
     }
+}
+
+fn d_max_removed() -> f64 {
+    0.05
 }
 
 fn d_remove() -> crate::params::GuardAction {
@@ -440,6 +452,9 @@ pub enum ProbeKind {
     Wall,
     /// free-surface elevation at x
     Gauge,
+    /// the leading edge (largest x) of the fluid body that contains x (default: the
+    /// leftmost fluid particle), robust to detached splash (see `diagnostics::front`)
+    Front,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -472,6 +487,10 @@ pub struct Output {
     /// probe and energy sampling interval (s); default end/1000
     #[serde(default)]
     pub probe_every: Option<f64>,
+    /// a length scale H: probes.csv also gets t√(g/H) and every probe made
+    /// non-dimensional (pressure / ρ0 g H, lengths / H)
+    #[serde(default)]
+    pub reference_length: Option<f64>,
     /// write checkpoint.h5 every this many steps (default: by wall time only)
     #[serde(default)]
     pub checkpoint_every_steps: Option<u64>,
@@ -649,6 +668,10 @@ impl Case {
         if s.order > 7 {
             return Err(invalid("sph.order", format!("must be at most 7, got {}", s.order)));
         }
+        nonneg("viscosity.smagorinsky", self.viscosity.smagorinsky)?;
+        if self.viscosity.smagorinsky > 1.0 {
+            return Err(invalid("viscosity.smagorinsky", format!("{} is far above the usual 0.1–0.2", self.viscosity.smagorinsky)));
+        }
         nonneg("sph.shifting", s.shifting)?;
         if s.shifting > 20.0 {
             return Err(invalid("sph.shifting", format!("{} is far above the usual 1–5", s.shifting)));
@@ -716,6 +739,13 @@ impl Case {
                         return Err(invalid(format!("{key}.x"), format!("{x} is outside the domain")));
                     }
                 }
+                ProbeKind::Front => {
+                    if let Some(x) = p.x {
+                        if !(x >= d.min[0] && x <= d.max[0]) {
+                            return Err(invalid(format!("{key}.x"), format!("{x} is outside the domain")));
+                        }
+                    }
+                }
             }
             if self.probe[..k].iter().any(|q| q.name == p.name) {
                 return Err(invalid(format!("{key}.name"), format!("duplicate probe name `{}`", p.name)));
@@ -727,6 +757,16 @@ impl Case {
         }
         if let Some(v) = o.probe_every {
             positive("output.probe_every", v)?;
+        }
+        let mr = self.guards.max_removed;
+        if !(0.0..=1.0).contains(&mr) {
+            return Err(invalid("guards.max_removed", format!("must be a fraction in [0, 1], got {mr}")));
+        }
+        if let Some(v) = o.reference_length {
+            positive("output.reference_length", v)?;
+            if self.physics.gravity == [0.0, 0.0] {
+                return Err(invalid("output.reference_length", "non-dimensional columns (t√(g/H), p/ρ0gH) need gravity"));
+            }
         }
         if o.checkpoint_every_steps == Some(0) {
             return Err(invalid("output.checkpoint_every_steps", "must be at least 1"));

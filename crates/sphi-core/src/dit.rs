@@ -62,6 +62,17 @@ impl<const D: usize> Ctx<'_, D> {
     }
 }
 
+/// The Smagorinsky eddy viscosity ν_t = (C_s Δx)² |S|, |S| = √(2 S:S), S the strain rate of
+/// ∇u, of the explicit-LES baseline (Dalrymple & Rogers 2006); 0 unless
+/// `viscosity.smagorinsky` is set.
+pub fn eddy_viscosity<const D: usize>(prm: &crate::params::Params<D>, grad_u: &Matrix<D>) -> f64 {
+    if prm.smagorinsky <= 0.0 {
+        return 0.0;
+    }
+    let s = (grad_u + grad_u.transpose()) * 0.5;
+    (prm.smagorinsky * prm.dx).powi(2) * (2.0 * s.component_mul(&s).sum()).sqrt()
+}
+
 /// Pass A: D(u|φ) (5.21), ∇u, σ (2.10), the continuity equation (5.29) and the pressure
 /// equation (5.30) with L(κ,p|φ) and L(1/ρ,ρ|φ) (5.23).
 pub fn continuity_and_pressure<const D: usize>(world: &mut World<D>) {
@@ -145,7 +156,7 @@ pub fn continuity_and_pressure<const D: usize>(world: &mut World<D>) {
                 0.0
             };
             // (2.10): σ = μ(∇u + ∇uᵀ) − ⅔ μ (∇·u) 1
-            let mu = prm.nu * rho_i;
+            let mu = (prm.nu + eddy_viscosity(prm, grad)) * rho_i;
             *sigma = (*grad + grad.transpose()) * mu - Matrix::<D>::identity() * (2.0 / 3.0 * mu * grad.trace());
         });
     wall_stress(world);

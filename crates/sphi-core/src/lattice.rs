@@ -35,6 +35,7 @@ pub fn quiet_params<const D: usize>(dx: f64, h: f64, c: f64) -> Params<D> {
         density_diffusion: 0.0,
         hydrostatic_diffusion: true,
         artificial_viscosity: 0.0,
+        smagorinsky: 0.0,
         artificial_all_pairs: false,
         motion: Motion::Defiltered,
         surface_fallback: 0.0,

@@ -107,6 +107,8 @@ pub struct Guards<const D: usize> {
     /// 0 = no check
     pub min_neighbours: usize,
     pub too_few_neighbours: GuardAction,
+    /// the run stops once the guards have removed more than this fraction of the fluid
+    pub max_removed: f64,
 }
 
 impl<const D: usize> Guards<D> {
@@ -118,6 +120,7 @@ impl<const D: usize> Guards<D> {
             escaped: GuardAction::Remove,
             min_neighbours: 0,
             too_few_neighbours: GuardAction::Stop,
+            max_removed: 1.0,
         }
     }
 }
@@ -155,6 +158,8 @@ pub struct Params<const D: usize> {
     /// use max(p, 0) in the pressure-gradient sum G(p|φ) (no tension: a free-surface
     /// stabiliser against the tensile instability; the pressure field itself is unchanged)
     pub clamp_tension: bool,
+    /// Smagorinsky constant C_s of the explicit-LES baseline (0 = off)
+    pub smagorinsky: f64,
     /// Monaghan's artificial viscosity α_Π (0 = off)
     pub artificial_viscosity: f64,
     /// apply it to receding pairs too (`viscosity.artificial_all_pairs`)

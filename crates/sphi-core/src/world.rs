@@ -27,6 +27,8 @@ pub enum SolverError {
     DtCollapse { dt: f64, min: f64, step: u64, time: f64 },
     #[error("fluid particle {particle} left the domain (position {pos:?}) at step {step}, t = {time:.6} s (guards.escaped = \"stop\")")]
     Escaped { particle: usize, pos: Vec<f64>, step: u64, time: f64 },
+    #[error("the guards have removed {removed} of {initial} fluid particles, more than guards.max_removed = {max} (the run has blown up) at step {step}, t = {time:.6} s")]
+    TooManyRemoved { removed: u64, initial: usize, max: f64, step: u64, time: f64 },
     #[error("fluid particle {particle} has {neighbours} neighbours, fewer than guards.min_neighbours = {min} (position {pos:?}) at step {step}, t = {time:.6} s")]
     TooFewNeighbours { particle: usize, neighbours: usize, min: usize, pos: Vec<f64>, step: u64, time: f64 },
 }
@@ -118,6 +120,8 @@ pub struct World<const D: usize> {
     /// particles removed by each [`Guard`] over the whole run
     pub removed: [u64; 2],
     keep: Vec<bool>,
+    /// fluid particles at set-up (the guards' reference count)
+    fluid0: usize,
     /// per-particle shifts of the last step (kept for the capacity)
     pub(crate) shifts: Vec<crate::shifting::Shift<D>>,
 }
@@ -151,7 +155,9 @@ impl<const D: usize> World<D> {
             removed: [0; 2],
             keep: Vec::new(),
             shifts: Vec::new(),
+            fluid0: 0,
         };
+        w.fluid0 = w.particles.count(Kind::Fluid);
         w.rates.resize(n);
         w
     }
@@ -201,8 +207,17 @@ impl<const D: usize> World<D> {
         }
         // acoustic limit on the particle spacing (docs/THEORY.md, "stability")
         let mut dt = prm.dt.cfl * prm.dx / (prm.c + umax);
-        if prm.nu > 0.0 {
-            dt = dt.min(prm.dt.viscous * prm.dx * prm.dx / prm.nu);
+        // the largest viscosity, with the eddy viscosity of an LES run
+        let mut nu = prm.nu;
+        if prm.smagorinsky > 0.0 {
+            for i in 0..self.particles.len() {
+                if self.particles.kind[i].is_fluid() {
+                    nu = nu.max(prm.nu + crate::dit::eddy_viscosity(prm, &self.rates.grad_u[i]));
+                }
+            }
+        }
+        if nu > 0.0 {
+            dt = dt.min(prm.dt.viscous * prm.dx * prm.dx / nu);
         }
         if prm.pressure == PressureModel::Equation && prm.pressure_diffusion && prm.alpha > 0.0 {
             dt = dt.min(prm.dt.thermal * prm.h * prm.h / (prm.heat_ratio.max(1.0) * prm.alpha));
@@ -331,10 +346,12 @@ impl<const D: usize> World<D> {
         }
         crate::shifting::shift(self, dt);
         self.guard_escaped()?;
+        self.guard_removed()?;
         self.eval_time = self.time;
         // rates at the new state: the next step's predictor and the diagnostics use them
         self.evaluate();
         if self.guard_neighbours()? {
+            self.guard_removed()?;
             self.evaluate();
         }
         Ok(dt)
@@ -370,6 +387,16 @@ impl<const D: usize> World<D> {
         self.keep.clear();
         self.keep.extend((0..p.len()).map(|i| !hit(i)));
         self.remove_unkept(Guard::Escaped);
+        Ok(())
+    }
+
+    /// Stop once the guards have removed more than `guards.max_removed` of the fluid.
+    fn guard_removed(&self) -> Result<(), SolverError> {
+        let removed = self.removed[0] + self.removed[1];
+        let max = self.params.guards.max_removed;
+        if removed as f64 > max * self.fluid0 as f64 {
+            return Err(SolverError::TooManyRemoved { removed, initial: self.fluid0, max, step: self.step, time: self.time });
+        }
         Ok(())
     }
 

@@ -40,7 +40,7 @@ fn fluid(w: &World<2>) -> usize {
 
 #[test]
 fn escaped_particles_are_removed_and_counted() {
-    let mut w = falling("");
+    let mut w = falling("[guards]\nmax_removed = 1.0");
     let n0 = fluid(&w);
     assert_eq!(n0, 100);
     let mut removals = Vec::new();
@@ -59,6 +59,22 @@ fn escaped_particles_are_removed_and_counted() {
     }
     // what is left is inside the box
     assert!(w.particles.pos.iter().all(|x| x[1] >= 0.0));
+}
+
+#[test]
+fn losing_more_than_max_removed_stops_the_run() {
+    // the default 5%: the falling block's bottom row is 10% of it
+    let mut w = falling("");
+    let err = loop {
+        match w.step() {
+            Ok(_) => assert!(w.time < 0.2, "never stopped"),
+            Err(e) => break e,
+        }
+    };
+    let SolverError::TooManyRemoved { removed, initial, .. } = &err else { panic!("{err}") };
+    assert_eq!(*initial, 100);
+    assert!(*removed > 5 && *removed as usize == 100 - fluid(&w), "{err}");
+    assert!(err.to_string().contains("guards.max_removed"), "{err}");
 }
 
 #[test]
