@@ -317,7 +317,7 @@ fn yes() -> bool {
     true
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Viscosity {
     /// Monaghan's artificial viscosity α_Π (0 = off)
@@ -327,6 +327,10 @@ pub struct Viscosity {
     /// damps the grid-scale velocity modes the two-pass D(μ,σ|φ) cannot see)
     #[serde(default)]
     pub artificial_all_pairs: bool,
+    /// artificial viscosity between fluid and boundary particles too (on by default, as
+    /// before; off, the walls feel no artificial friction)
+    #[serde(default = "yes")]
+    pub artificial_walls: bool,
     /// Smagorinsky constant C_s: an eddy viscosity (C_s Δx)² |S| added to ν (the
     /// explicit-LES baseline of Dalrymple & Rogers 2006, who use 0.12); 0 = off
     #[serde(default)]
@@ -362,6 +366,12 @@ pub struct Boundary {
 impl Default for Boundary {
     fn default() -> Self {
         Boundary { force: d_force(), ks: 0.0, kd: None, r0: None, strength: 0.0, pressure: d_wallp(), dry_above_surface: false }
+    }
+}
+
+impl Default for Viscosity {
+    fn default() -> Self {
+        Viscosity { artificial: 0.0, artificial_all_pairs: false, artificial_walls: true, smagorinsky: 0.0 }
     }
 }
 

@@ -237,7 +237,7 @@ pub fn momentum<const D: usize>(world: &mut World<D>) {
             // (5.22); a boundary particle carries the fluid's stress continued into the wall
             ds += (sigma[i] * (rs_j / rho_i) + sigma[j] * (rs_i / rho_j)) * gphi * vol;
             let du = pt.vel[i] - pt.vel[j];
-            if av > 0.0 {
+            if av > 0.0 && (prm.artificial_walls || pt.kind[j].is_fluid()) {
                 let vr = du.dot(&dx);
                 if vr < 0.0 || prm.artificial_all_pairs {
                     // Monaghan (1992) with ∇w, which is monotone: always dissipative (Π ∝ −u_ij·r_ij,

@@ -37,6 +37,7 @@ pub fn quiet_params<const D: usize>(dx: f64, h: f64, c: f64) -> Params<D> {
         artificial_viscosity: 0.0,
         smagorinsky: 0.0,
         artificial_all_pairs: false,
+        artificial_walls: true,
         motion: Motion::Defiltered,
         surface_fallback: 0.0,
         shifting: 0.0,

@@ -164,6 +164,8 @@ pub struct Params<const D: usize> {
     pub artificial_viscosity: f64,
     /// apply it to receding pairs too (`viscosity.artificial_all_pairs`)
     pub artificial_all_pairs: bool,
+    /// apply it to fluid–boundary pairs too (`viscosity.artificial_walls`)
+    pub artificial_walls: bool,
     pub motion: Motion,
     /// particles whose kernel completeness is below this use φ_0 = w instead of φ_n
     /// (0 = never): the deconvolution assumes a full support (the surface term of (5.15))
