@@ -59,6 +59,8 @@ impl Checkpoint {
         w.dt = self.dt;
         w.boundary_work = self.boundary_work;
         w.removed = self.removed;
+        // the rates at the checkpointed state, with time-dependent forcing at its time
+        w.eval_time = self.time;
         w.evaluate();
     }
 }

@@ -13,7 +13,9 @@ fn root() -> PathBuf {
 fn args(end: f64, out: &Path) -> Vec<String> {
     let case = root().join("cases/hydrostatic.toml");
     let mut a: Vec<String> = vec!["sphi".into(), case.display().to_string()];
-    for s in [format!("time.end={end}"), "output.snapshot_every=0.0035".into(), "output.probe_every=0.0007".into()] {
+    // a time-dependent body force too: the resumed run must take it at the right times
+    let table = "physics.body_force_table=[[0.0, 0.0, 0.0], [0.05, 0.5, 0.0]]".to_string();
+    for s in [format!("time.end={end}"), "output.snapshot_every=0.0035".into(), "output.probe_every=0.0007".into(), table] {
         a.push("--set".into());
         a.push(s);
     }
