@@ -243,3 +243,14 @@ def test_periodic_box_example_follows_the_exact_decay(tmp_path):
     assert ke[-1] < 0.95 * ke[0]
     if png is not None:
         assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_dambreak_example_plots_tke(tmp_path):
+    pytest.importorskip("matplotlib")
+    mod = runpy.run_path(str(ROOT / "examples" / "dambreak.py"))
+    result, png = mod["main"](0.03, str(tmp_path / "db"))
+    assert result.summary["status"] == "completed"
+    snap = result.snapshot(-1)
+    assert snap["tke"].shape == snap["pressure"].shape and (snap["tke"] >= 0).all()
+    assert snap["tke"].max() > 0   # the collapsing column already shears
+    assert png.read_bytes()[:4] == b"\x89PNG" and png.stat().st_size > 10_000
