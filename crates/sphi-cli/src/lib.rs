@@ -1,6 +1,7 @@
 //! The `sphi` command line. `main` is a thin wrapper around [`run`], which the Python
 //! module also calls for its `sphi` console command.
 
+pub mod bench_cmd;
 pub mod checkpoint;
 mod filter_cmd;
 pub mod initial;
@@ -35,6 +36,9 @@ pub enum Command {
     Resume(run_cmd::ResumeArgs),
     /// Moments, deconvolution coefficients and spectra of a filter (thesis ch. 3, Fig 3.7)
     Filter(filter_cmd::FilterArgs),
+    /// Time the phases of a step for standard SPH and SPH-i at several particle and thread
+    /// counts (docs/BENCHMARKS.md)
+    Bench(bench_cmd::BenchArgs),
 }
 
 /// Run the CLI on `args` (including the program name); returns the process exit code.
@@ -82,6 +86,7 @@ where
     };
     let result = match (cli.command, cli.run) {
         (Some(Command::Filter(a)), _) => filter_cmd::run(&a),
+        (Some(Command::Bench(a)), _) => bench_cmd::run(&a),
         (Some(Command::Run(a)), _) | (None, Some(a)) => run_cmd::run(&a, stop),
         (Some(Command::Resume(a)), _) => run_cmd::resume(&a.dir, &a.set, !a.quiet, stop),
         (None, None) => Err(CliError::Usage("give a case file (sphi CASE.toml) or a command; see sphi --help".into())),

@@ -17,6 +17,7 @@ use rayon::prelude::*;
 
 pub fn update_wall_state<const D: usize>(world: &mut World<D>) {
     let h = world.params.h;
+    let inv_h = 1.0 / h;
     let inv_hd = 1.0 / h.powi(D as i32);
     let prm = &world.params;
     let table = &world.table;
@@ -51,7 +52,7 @@ pub fn update_wall_state<const D: usize>(world: &mut World<D>) {
                     continue;
                 }
                 let dx = per.displacement(&pos[i], &pos[j]);
-                let w = table.eval(dx.norm() / h).w * inv_hd;
+                let w = table.eval(dx.norm() * inv_h).w * inv_hd;
                 sw += w;
                 highest = highest.max(-dx.dot(&up));
                 sp += p_in[j] * w;

@@ -398,6 +398,10 @@ pub struct Sph {
     pub h: Option<f64>,
     #[serde(default)]
     pub neighbour_search: crate::neighbours::Backend,
+    /// Verlet skin of the neighbour lists, a fraction of the support radius (0 = a fresh
+    /// search at every evaluation; results are the same either way)
+    #[serde(default = "d_skin")]
+    pub neighbour_skin: f64,
     /// particle velocity: defiltered (5.32) or smoothed
     #[serde(default = "d_motion")]
     pub motion: crate::params::Motion,
@@ -417,6 +421,10 @@ pub struct Sph {
     pub shifting_surface: f64,
 }
 
+fn d_skin() -> f64 {
+    0.1
+}
+
 fn d_shift_surface() -> f64 {
     0.95
 }
@@ -432,6 +440,7 @@ impl Default for Sph {
             neighbours: None,
             h: None,
             neighbour_search: Default::default(),
+            neighbour_skin: d_skin(),
             motion: d_motion(),
             surface_fallback: 0.0,
             lattice_correction: false,
@@ -945,6 +954,10 @@ impl Case {
             return Err(invalid("sph.shifting", format!("{} is far above the usual 1–5", s.shifting)));
         }
         nonneg("sph.shifting_surface", s.shifting_surface)?;
+        nonneg("sph.neighbour_skin", s.neighbour_skin)?;
+        if s.neighbour_skin > 1.0 {
+            return Err(invalid("sph.neighbour_skin", format!("must be in [0, 1] (a fraction of the support radius), got {}", s.neighbour_skin)));
+        }
         if s.shifting_surface > 1.0 {
             return Err(invalid("sph.shifting_surface", format!("must be in [0, 1], got {}", s.shifting_surface)));
         }

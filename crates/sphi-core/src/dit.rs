@@ -25,9 +25,11 @@ pub(crate) struct Pair<const D: usize> {
 /// What every pair evaluation needs.
 pub(crate) struct Ctx<'a, const D: usize> {
     pt: &'a Particles<D>,
+    /// dΩ = m/ρ of every particle at this evaluation
+    vol: &'a [f64],
     per: &'a Periodicity<D>,
     table: &'a KernelTable,
-    h: f64,
+    inv_h: f64,
     inv_hd1: f64,
     /// `sph.surface_fallback`: completeness below which a particle's pairs use ∇w
     fallback: f64,
@@ -38,9 +40,15 @@ const FALLBACK_RAMP: f64 = 0.05;
 
 impl<'a, const D: usize> Ctx<'a, D> {
     /// The context of a world's current state.
+    /// (Needs the volumes of a prior [`World::evaluate`].)
     pub(crate) fn of(world: &'a World<D>) -> Self {
-        let h = world.params.h;
-        Ctx { pt: &world.particles, per: &world.periodic, table: &world.table, h, inv_hd1: 1.0 / h.powi(D as i32 + 1), fallback: world.params.surface_fallback }
+        Self::new(&world.particles, &world.vol, &world.periodic, &world.table, &world.params)
+    }
+
+    /// The same from the world's parts (while another part is borrowed mutably).
+    pub(crate) fn new(pt: &'a Particles<D>, vol: &'a [f64], per: &'a Periodicity<D>, table: &'a KernelTable, prm: &crate::params::Params<D>) -> Self {
+        let h = prm.h;
+        Ctx { pt, vol, per, table, inv_h: 1.0 / h, inv_hd1: 1.0 / h.powi(D as i32 + 1), fallback: prm.surface_fallback }
     }
 
     /// Weight θ of φ_n for particle i: 1 with a full support, 0 below the fallback
@@ -60,11 +68,11 @@ impl<'a, const D: usize> Ctx<'a, D> {
     pub(crate) fn pair(&self, i: usize, j: usize) -> Pair<D> {
         let dx = self.per.displacement(&self.pt.pos[i], &self.pt.pos[j]);
         let r = dx.norm();
-        let kv = self.table.eval(r / self.h);
+        let kv = self.table.eval(r * self.inv_h);
         let theta = self.theta(i).min(self.theta(j));
         let d = kv.dw + theta * (kv.dphi - kv.dw);
         let s = self.inv_hd1 / r;
-        Pair { dx, r, kv, gphi: dx * (d * s), gw: dx * (kv.dw * s), vol: self.pt.mass[j] / self.pt.rho[j] }
+        Pair { dx, r, kv, gphi: dx * (d * s), gw: dx * (kv.dw * s), vol: self.vol[j] }
     }
 }
 
@@ -85,7 +93,7 @@ pub fn continuity_and_pressure<const D: usize>(world: &mut World<D>) {
     let prm = &world.params;
     let nl = &world.neighbours;
     let pt = &world.particles;
-    let ctx = Ctx { pt, per: &world.periodic, table: &world.table, h: prm.h, inv_hd1: 1.0 / prm.h.powi(D as i32 + 1), fallback: prm.surface_fallback };
+    let ctx = Ctx::new(pt, &world.vol, &world.periodic, &world.table, prm);
     let diffusion = prm.pressure == PressureModel::Equation && prm.pressure_diffusion && prm.alpha > 0.0;
     let r = &mut world.rates;
     r.drho
@@ -177,6 +185,9 @@ pub fn continuity_and_pressure<const D: usize>(world: &mut World<D>) {
 /// shear it comes from (a channel flow then accelerates forwards at one wall and
 /// backwards at the other; docs/THEORY.md, "Walls").
 fn wall_stress<const D: usize>(world: &mut World<D>) {
+    if world.params.nu <= 0.0 && world.params.smagorinsky <= 0.0 {
+        return; // σ ≡ 0, walls included (pass A zeroes them)
+    }
     let h = world.params.h;
     let (pt, per, table, nl) = (&world.particles, &world.periodic, &world.table, &world.neighbours);
     let r = &mut world.rates;
@@ -211,11 +222,12 @@ fn wall_stress<const D: usize>(world: &mut World<D>) {
 pub fn momentum<const D: usize>(world: &mut World<D>) {
     let prm = &world.params;
     let h = prm.h;
-    let inv_hd1 = 1.0 / h.powi(D as i32 + 1);
     let w0 = world.table.eval(0.0).w;
+    // σ ≡ 0 without a viscosity (pass A writes zeros): skip D(μ,σ|φ)
+    let viscous = prm.nu > 0.0 || prm.smagorinsky > 0.0;
     let nl = &world.neighbours;
     let pt = &world.particles;
-    let ctx = Ctx { pt, per: &world.periodic, table: &world.table, h, inv_hd1, fallback: prm.surface_fallback };
+    let ctx = Ctx::new(pt, &world.vol, &world.periodic, &world.table, prm);
     let av = prm.artificial_viscosity;
     let body = prm.gravity + prm.body_force_at(world.eval_time);
     let r = &mut world.rates;
@@ -257,7 +269,7 @@ pub fn momentum<const D: usize>(world: &mut World<D>) {
             let (pi_g, pj_g) = if prm.clamp_tension { (p_i.max(0.0), pt.p[j].max(0.0)) } else { (p_i, pt.p[j]) };
             let g_ij = gphi * ((pi_g / rho_i * rs_j + pj_g / rho_j * rs_i) * vol);
             // (5.22); a boundary particle carries the fluid's stress continued into the wall
-            let ds_ij = (sigma[i] * (rs_j / rho_i) + sigma[j] * (rs_i / rho_j)) * gphi * vol;
+            let ds_ij = if viscous { (sigma[i] * (rs_j / rho_i) + sigma[j] * (rs_i / rho_j)) * gphi * vol } else { Vector::<D>::zeros() };
             let mut av_ij = Vector::<D>::zeros();
             let du = pt.vel[i] - pt.vel[j];
             if av > 0.0 && (prm.artificial_walls || pt.kind[j].is_fluid()) {

@@ -14,7 +14,9 @@ use rayon::prelude::*;
 
 pub fn smooth<const D: usize>(world: &mut World<D>) {
     let h = world.params.h;
+    let inv_h = 1.0 / h;
     let inv_hd = 1.0 / h.powi(D as i32);
+    let vols = &world.vol;
     let table = &world.table;
     let per = &world.periodic;
     let nl = &world.neighbours;
@@ -31,7 +33,7 @@ pub fn smooth<const D: usize>(world: &mut World<D>) {
                 *cs = 1.0;
                 return;
             }
-            let mut sum_w = w0 * mass[i] / rho[i];
+            let mut sum_w = w0 * vols[i];
             let mut d_rho = 0.0;
             let mut d_p = 0.0;
             let mut d_u = Vector::<D>::zeros();
@@ -42,8 +44,8 @@ pub fn smooth<const D: usize>(world: &mut World<D>) {
                 }
                 let dx = per.displacement(&pos[i], &pos[j]);
                 let r = dx.norm();
-                let w = table.eval(r / h).w * inv_hd;
-                let vol = mass[j] / rho[j];
+                let w = table.eval(r * inv_h).w * inv_hd;
+                let vol = vols[j];
                 sum_w += w * vol;
                 d_rho += (rho[i] - rho[j]) * w * vol;
                 d_p += (pr[i] - pr[j]) * w * vol;

@@ -86,6 +86,13 @@ pub struct PermuteScratch<const D: usize> {
     u: Vec<u32>,
 }
 
+impl<const D: usize> PermuteScratch<D> {
+    pub fn memory_bytes(&self) -> usize {
+        use crate::world::bytes_of as b;
+        b(&self.vec) + b(&self.f) + b(&self.i) + b(&self.kind) + b(&self.b) + b(&self.u)
+    }
+}
+
 impl<const D: usize> Particles<D> {
     pub fn len(&self) -> usize {
         self.pos.len()
@@ -166,6 +173,14 @@ impl<const D: usize> Particles<D> {
         compact(&mut self.dry, keep);
         compact(&mut self.psi, keep);
         compact(&mut self.id, keep);
+    }
+
+    /// Heap bytes held by the fields (their capacities).
+    pub fn memory_bytes(&self) -> usize {
+        use crate::world::bytes_of as b;
+        b(&self.pos) + b(&self.vel) + b(&self.rho) + b(&self.p) + b(&self.mass) + b(&self.kind) + b(&self.flag)
+            + b(&self.rho_s) + b(&self.p_s) + b(&self.vel_s) + b(&self.normal) + b(&self.completeness)
+            + b(&self.dry) + b(&self.psi) + b(&self.id)
     }
 
     /// Number of particles of each kind.

@@ -329,6 +329,7 @@ pub fn build_with(case: &Case, init: Option<&InitialFields>) -> Result<World<2>,
     let mut world = World::new(p, params, table, periodic, s.neighbour_search.build());
     world.motions = motions(case, &case_walls);
     world.reorder_every = case.particles.reorder_every;
+    world.neighbour_skin = s.neighbour_skin;
     Ok(world)
 }
 

@@ -10,10 +10,12 @@ use crate::dit;
 use crate::fit;
 use crate::kernel_table::KernelTable;
 use crate::motion::Prescribed;
-use crate::neighbours::{NeighbourList, NeighbourSearch, Periodicity};
+use crate::neighbours::{NeighbourList, NeighbourSearch, Periodicity, Skin};
 use crate::params::{Motion, Params, PressureModel};
 use crate::particles::{Kind, Particles, Vector};
 use nalgebra::SMatrix;
+use rayon::prelude::*;
+use std::time::{Duration, Instant};
 
 /// D×D matrix (velocity gradients, stresses).
 pub type Matrix<const D: usize> = SMatrix<f64, D, D>;
@@ -93,6 +95,40 @@ impl<const D: usize> Rates<D> {
     }
 }
 
+/// Wall-clock time spent in each phase of the time loop since the world was built (read by
+/// `sphi bench`; a few `Instant::now()` calls per evaluation, nothing measurable).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PhaseTimes {
+    /// neighbour-list rebuilds
+    pub neighbours: Duration,
+    /// the walls' extrapolated state (`boundary::update_wall_state`)
+    pub walls: Duration,
+    /// the FIT (`fit::smooth`)
+    pub fit: Duration,
+    /// DIT pass A: ∇u, σ, continuity and pressure (`dit::continuity_and_pressure`)
+    pub continuity: Duration,
+    /// DIT pass B: momentum (`dit::momentum`)
+    pub momentum: Duration,
+    /// whole steps (`World::step`), evaluations included
+    pub steps: Duration,
+    /// right-hand-side evaluations
+    pub evaluations: u64,
+    /// of which with a rebuilt neighbour list
+    pub rebuilds: u64,
+}
+
+impl PhaseTimes {
+    /// Time in steps outside the evaluations: Δt rule, integration, guards, shifting, reorder.
+    pub fn integrate(&self) -> Duration {
+        self.steps.saturating_sub(self.neighbours + self.walls + self.fit + self.continuity + self.momentum)
+    }
+}
+
+/// Heap bytes of a Vec's buffer (its capacity).
+pub fn bytes_of<T>(v: &Vec<T>) -> usize {
+    v.capacity() * std::mem::size_of::<T>()
+}
+
 /// Integrator storage: the state at the start of the step.
 #[derive(Clone, Debug, Default)]
 struct Saved<const D: usize> {
@@ -143,6 +179,15 @@ pub struct World<const D: usize> {
     reorder_keys: Vec<(u64, u32, u32)>,
     reorder_perm: Vec<u32>,
     reorder_scratch: crate::particles::PermuteScratch<D>,
+    /// where the time goes
+    pub times: PhaseTimes,
+    /// the neighbour lists' skin, a fraction of the support radius (`sph.neighbour_skin`;
+    /// 0 = search at every evaluation)
+    pub neighbour_skin: f64,
+    skin: Skin<D>,
+    /// dΩ_j = m_j/ρ_j of every particle, set by each evaluation once the walls' ρ is known
+    /// (one division per particle instead of one per pair and pass)
+    pub(crate) vol: Vec<f64>,
 }
 
 impl<const D: usize> World<D> {
@@ -180,10 +225,29 @@ impl<const D: usize> World<D> {
             reorder_keys: Vec::new(),
             reorder_perm: Vec::new(),
             reorder_scratch: Default::default(),
+            times: PhaseTimes::default(),
+            vol: Vec::new(),
+            neighbour_skin: 0.0,
+            skin: Skin::default(),
         };
         w.fluid0 = w.particles.count(Kind::Fluid);
         w.rates.resize(n);
         w
+    }
+
+    /// Heap bytes the world holds: every per-particle buffer (by capacity), the neighbour
+    /// lists and the search's own arrays; the kernel table and the motions are not counted
+    /// (they do not grow with the particles).
+    pub fn memory_bytes(&self) -> usize {
+        let r = &self.rates;
+        let rates = bytes_of(&r.drho) + bytes_of(&r.dp) + bytes_of(&r.acc) + bytes_of(&r.div_u) + bytes_of(&r.grad_u)
+            + bytes_of(&r.sigma) + bytes_of(&r.sigma_wall) + bytes_of(&r.wall_force) + bytes_of(&r.paddle_force)
+            + bytes_of(&r.paddle_power) + bytes_of(&r.dp_diffusion);
+        let s = &self.saved;
+        let saved = bytes_of(&s.pos) + bytes_of(&s.vel) + bytes_of(&s.rho) + bytes_of(&s.p);
+        let other = bytes_of(&self.vol) + bytes_of(&self.scratch.0) + bytes_of(&self.scratch.1) + bytes_of(&self.keep) + bytes_of(&self.shifts)
+            + bytes_of(&self.reorder_keys) + bytes_of(&self.reorder_perm) + self.reorder_scratch.memory_bytes();
+        self.particles.memory_bytes() + rates + saved + other + self.neighbours.memory_bytes() + self.skin.memory_bytes() + self.search.memory_bytes()
     }
 
     /// Kernel support radius in metres.
@@ -201,18 +265,38 @@ impl<const D: usize> World<D> {
         self.rates.resize(n);
         if self.params.pressure != PressureModel::Equation {
             let prm = &self.params;
-            for i in 0..n {
-                if self.particles.kind[i].is_fluid() {
-                    self.particles.p[i] = prm.eos(self.particles.rho[i]);
+            let p = &mut self.particles;
+            let (kind, rho) = (&p.kind, &p.rho);
+            p.p.par_iter_mut().enumerate().for_each(|(i, pr)| {
+                if kind[i].is_fluid() {
+                    *pr = prm.eos(rho[i]);
                 }
-            }
+            });
         }
         let radius = self.radius();
-        self.search.update(&self.particles.pos, radius, &self.periodic, &mut self.neighbours);
+        let t0 = Instant::now();
+        if self.skin.update(self.search.as_mut(), self.neighbour_skin, &self.particles.pos, radius, &self.periodic, &mut self.neighbours) {
+            self.times.rebuilds += 1;
+        }
+        let t1 = Instant::now();
         boundary::update_wall_state(self);
+        let (pt, vol) = (&self.particles, &mut self.vol);
+        vol.resize(n, 0.0);
+        vol.par_iter_mut().enumerate().for_each(|(i, v)| *v = pt.mass[i] / pt.rho[i]);
+        let t2 = Instant::now();
         fit::smooth(self);
+        let t3 = Instant::now();
         dit::continuity_and_pressure(self);
+        let t4 = Instant::now();
         dit::momentum(self);
+        let t5 = Instant::now();
+        let tm = &mut self.times;
+        tm.neighbours += t1 - t0;
+        tm.walls += t2 - t1;
+        tm.fit += t3 - t2;
+        tm.continuity += t4 - t3;
+        tm.momentum += t5 - t4;
+        tm.evaluations += 1;
     }
 
     /// The time step the rules allow now (needs a prior [`World::evaluate`]).
@@ -221,24 +305,23 @@ impl<const D: usize> World<D> {
         if let Some(dt) = prm.dt.fixed {
             return dt;
         }
-        let mut umax: f64 = 0.0;
-        let mut amax: f64 = 0.0;
-        for i in 0..self.particles.len() {
-            if self.particles.kind[i].is_fluid() {
-                umax = umax.max(self.particles.vel[i].norm());
-                amax = amax.max(self.rates.acc[i].norm());
-            }
-        }
+        // maxima are exact whatever the grouping: the same Δt for every thread count
+        let p = &self.particles;
+        let (umax, amax) = (0..p.len())
+            .into_par_iter()
+            .filter(|&i| p.kind[i].is_fluid())
+            .map(|i| (p.vel[i].norm(), self.rates.acc[i].norm()))
+            .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
         // acoustic limit on the particle spacing (docs/THEORY.md, "stability")
         let mut dt = prm.dt.cfl * prm.dx / (prm.c + umax);
         // the largest viscosity, with the eddy viscosity of an LES run
         let mut nu = prm.nu;
         if prm.smagorinsky > 0.0 {
-            for i in 0..self.particles.len() {
-                if self.particles.kind[i].is_fluid() {
-                    nu = nu.max(prm.nu + crate::dit::eddy_viscosity(prm, &self.rates.grad_u[i]));
-                }
-            }
+            nu = (0..p.len())
+                .into_par_iter()
+                .filter(|&i| p.kind[i].is_fluid())
+                .map(|i| prm.nu + crate::dit::eddy_viscosity(prm, &self.rates.grad_u[i]))
+                .reduce(|| nu, f64::max);
         }
         if nu > 0.0 {
             dt = dt.min(prm.dt.viscous * prm.dx * prm.dx / nu);
@@ -260,14 +343,34 @@ impl<const D: usize> World<D> {
         self.saved.p.clone_from(&p.p);
     }
 
-    /// The velocity that moves particle i (5.32): u, or ũ with `sph.motion = "smoothed"`;
+    /// The velocity that moves a particle (5.32): u, or ũ with `sph.motion = "smoothed"`;
     /// `None` when particles are frozen.
-    fn motion_velocity(&self, i: usize) -> Option<Vector<D>> {
-        match self.params.motion {
-            Motion::Defiltered => Some(self.particles.vel[i]),
-            Motion::Smoothed => Some(self.particles.vel_s[i]),
+    #[inline(always)]
+    fn motion_velocity(motion: Motion, u: &Vector<D>, u_s: &Vector<D>) -> Option<Vector<D>> {
+        match motion {
+            Motion::Defiltered => Some(*u),
+            Motion::Smoothed => Some(*u_s),
             Motion::Frozen => None,
         }
+    }
+
+    /// `f(i, u, ρ, p, r, ũ)` on every fluid particle's evolved state, in parallel (each
+    /// particle on its own: the same result for every thread count).
+    fn update_fluid<F>(p: &mut Particles<D>, f: F)
+    where
+        F: Fn(usize, &mut Vector<D>, &mut f64, &mut f64, &mut Vector<D>, &Vector<D>) + Sync + Send,
+    {
+        let (kind, vel_s) = (&p.kind, &p.vel_s);
+        p.vel
+            .par_iter_mut()
+            .zip(p.rho.par_iter_mut())
+            .zip(p.p.par_iter_mut().zip(p.pos.par_iter_mut()))
+            .enumerate()
+            .for_each(|(i, ((v, rho), (pr, x)))| {
+                if kind[i].is_fluid() {
+                    f(i, v, rho, pr, x, &vel_s[i]);
+                }
+            });
     }
 
     /// Half step from the saved state, y = y0 + h f: velocity, density and pressure from
@@ -275,20 +378,39 @@ impl<const D: usize> World<D> {
     /// motion, the ũ of the last evaluation).
     fn advance_from_saved(&mut self, h: f64) {
         let evolve_p = self.params.pressure == PressureModel::Equation;
-        for i in 0..self.particles.len() {
-            if !self.particles.kind[i].is_fluid() {
-                continue;
-            }
-            let p = &mut self.particles;
-            p.vel[i] = self.saved.vel[i] + self.rates.acc[i] * h;
-            p.rho[i] = self.saved.rho[i] + self.rates.drho[i] * h;
+        let motion = self.params.motion;
+        let (sv, r) = (&self.saved, &self.rates);
+        Self::update_fluid(&mut self.particles, |i, v, rho, pr, x, vs| {
+            *v = sv.vel[i] + r.acc[i] * h;
+            *rho = sv.rho[i] + r.drho[i] * h;
             if evolve_p {
-                p.p[i] = self.saved.p[i] + self.rates.dp[i] * h;
+                *pr = sv.p[i] + r.dp[i] * h;
             }
-            if let Some(u) = self.motion_velocity(i) {
-                self.particles.pos[i] = self.saved.pos[i] + u * h;
+            if let Some(u) = Self::motion_velocity(motion, v, vs) {
+                *x = sv.pos[i] + u * h;
             }
-        }
+        });
+    }
+
+    /// The corrector's end: y1 = 2 y½ − y0, r1 = r0 + Δt u½.
+    fn finish_from_saved(&mut self, dt: f64) {
+        let evolve_p = self.params.pressure == PressureModel::Equation;
+        let motion = self.params.motion;
+        let (sv, per) = (&self.saved, &self.periodic);
+        let periodic = per.is_periodic();
+        Self::update_fluid(&mut self.particles, |i, v, rho, pr, x, vs| {
+            if let Some(u_half) = Self::motion_velocity(motion, v, vs) {
+                *x = sv.pos[i] + u_half * dt;
+            }
+            *v = *v * 2.0 - sv.vel[i];
+            *rho = 2.0 * *rho - sv.rho[i];
+            if evolve_p {
+                *pr = 2.0 * *pr - sv.p[i];
+            }
+            if periodic {
+                per.wrap(x);
+            }
+        });
     }
 
     fn place_moving_boundaries(&mut self, t: f64) {
@@ -315,6 +437,13 @@ impl<const D: usize> World<D> {
     /// (the last good state) before the error is returned; a guard that stops the run
     /// leaves the state that tripped it (finite, for the user to inspect).
     pub fn step(&mut self) -> Result<f64, SolverError> {
+        let started = Instant::now();
+        let r = self.step_inner();
+        self.times.steps += started.elapsed();
+        r
+    }
+
+    fn step_inner(&mut self) -> Result<f64, SolverError> {
         if self.step == 0 && self.dt == 0.0 {
             self.evaluate();
         }
@@ -342,26 +471,7 @@ impl<const D: usize> World<D> {
         // for every thread count)
         let pdot: f64 = self.rates.paddle_power.iter().sum();
         // final: y1 = 2 y½ − y0, r1 = r0 + Δt u½
-        let evolve_p = self.params.pressure == PressureModel::Equation;
-        for i in 0..self.particles.len() {
-            if !self.particles.kind[i].is_fluid() {
-                continue;
-            }
-            if let Some(u_half) = self.motion_velocity(i) {
-                self.particles.pos[i] = self.saved.pos[i] + u_half * dt;
-            }
-            {
-                let p = &mut self.particles;
-                p.vel[i] = p.vel[i] * 2.0 - self.saved.vel[i];
-                p.rho[i] = 2.0 * p.rho[i] - self.saved.rho[i];
-                if evolve_p {
-                    p.p[i] = 2.0 * p.p[i] - self.saved.p[i];
-                }
-                if self.periodic.is_periodic() {
-                    self.periodic.wrap(&mut p.pos[i]);
-                }
-            }
-        }
+        self.finish_from_saved(dt);
         self.place_moving_boundaries(t0 + dt);
         let (work0, dt0) = (self.boundary_work, self.dt);
         let pwork0 = self.paddle_work;
@@ -418,6 +528,9 @@ impl<const D: usize> World<D> {
             }
             return Ok(());
         }
+        if !(0..p.len()).into_par_iter().any(hit) {
+            return Ok(());
+        }
         self.keep.clear();
         self.keep.extend((0..p.len()).map(|i| !hit(i)));
         self.remove_unkept(Guard::Escaped);
@@ -455,6 +568,9 @@ impl<const D: usize> World<D> {
             }
             return Ok(false);
         }
+        if !(0..p.len()).into_par_iter().any(few) {
+            return Ok(false);
+        }
         self.keep.clear();
         self.keep.extend((0..p.len()).map(|i| !few(i)));
         Ok(self.remove_unkept(Guard::TooFewNeighbours))
@@ -474,35 +590,38 @@ impl<const D: usize> World<D> {
         }
         self.removed[guard as usize] += n;
         self.particles.retain(&self.keep);
+        self.skin.invalidate();
         true
     }
 
     fn check_finite(&self) -> Result<(), SolverError> {
         let p = &self.particles;
-        for i in 0..p.len() {
+        let bad = |i: usize| -> Option<&'static str> {
             if !p.kind[i].is_fluid() {
-                continue;
-            }
-            let field = if !p.pos[i].iter().all(|x| x.is_finite()) {
-                "position"
+                None
+            } else if !p.pos[i].iter().all(|x| x.is_finite()) {
+                Some("position")
             } else if !p.vel[i].iter().all(|x| x.is_finite()) {
-                "velocity"
+                Some("velocity")
             } else if !p.rho[i].is_finite() || p.rho[i] <= 0.0 {
-                "density"
+                Some("density")
             } else if !p.p[i].is_finite() {
-                "pressure"
+                Some("pressure")
             } else {
-                continue;
-            };
-            return Err(SolverError::NonFinite {
-                field,
+                None
+            }
+        };
+        // the first bad particle by index, whatever the thread count
+        match (0..p.len()).into_par_iter().find_first(|&i| bad(i).is_some()) {
+            None => Ok(()),
+            Some(i) => Err(SolverError::NonFinite {
+                field: bad(i).unwrap_or("state"),
                 particle: i,
                 pos: p.pos[i].iter().copied().collect(),
                 step: self.step,
                 time: self.time,
-            });
+            }),
         }
-        Ok(())
     }
 
     /// Total kinetic energy ½ Σ m u² of the fluid.
@@ -543,6 +662,7 @@ impl<const D: usize> World<D> {
         self.reorder_perm.clear();
         self.reorder_perm.extend(self.reorder_keys.iter().map(|k| k.2));
         self.particles.permute(&self.reorder_perm, &mut self.reorder_scratch);
+        self.skin.invalidate();
     }
 
     /// Mark (ψ = 1, for good) the fluid particles inside the box [lo, hi] (8.3.3).

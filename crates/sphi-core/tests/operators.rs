@@ -329,3 +329,29 @@ fn lattice_correction_makes_linear_gradients_exact() {
         assert!((g - b).norm() < 1e-9 * b.norm(), "particle {i}: G = {g:?} vs {b:?}");
     }
 }
+
+/// The Verlet skin (`sph.neighbour_skin`) changes the cost, not the results: the exact
+/// lists filtered from the candidates are the sorted lists a fresh search gives. A coarse
+/// dam break that moves far enough for the candidates to be rebuilt many times (and
+/// reordered every 50 steps, which also rebuilds them).
+#[test]
+fn neighbour_skin_does_not_change_results() {
+    let text = include_str!("../../../cases/dambreak.toml");
+    let run = |skin: f64| {
+        let sets = vec!["particles.spacing=0.02".to_string(), format!("sph.neighbour_skin={skin}")];
+        let case = sphi_core::case::Case::from_toml_str(text, &sets).unwrap();
+        let mut w = sphi_core::setup::build(&case).unwrap();
+        for _ in 0..400 {
+            w.step().unwrap();
+        }
+        let state = (w.particles.pos.clone(), w.particles.vel.clone(), w.particles.rho.clone(), w.particles.p.clone(), w.time);
+        (state, w.times.rebuilds, w.times.evaluations)
+    };
+    let (fresh, r0, e0) = run(0.0);
+    let (skin, r1, e1) = run(0.1);
+    assert_eq!(r0, e0, "without a skin every evaluation searches");
+    assert_eq!(e0, e1);
+    assert!(r1 > 8 && 4 * r1 < e1, "with the skin: {r1} searches in {e1} evaluations");
+    assert!(fresh.1.iter().any(|v| v.norm() > 0.3), "the column has not collapsed");
+    assert!(fresh == skin, "the skin changed the results");
+}

@@ -1,0 +1,236 @@
+//! `sphi bench`: where the time of a step goes, for standard SPH and SPH-i, at several
+//! particle counts and thread counts (docs/BENCHMARKS.md).
+//!
+//! Every configuration is the benchmark case (by default the shipped
+//! cases/bench_dambreak.toml) with the spacing scaled to the requested fluid-particle count
+//! and the method keys of [`method_overrides`]; it is built and stepped inside a rayon pool
+//! of the requested size. Two warm-up steps are not timed; then whole steps are timed until
+//! `--seconds` have passed (at least `--min-steps`), in five blocks; the fastest block's
+//! phase times are reported (on a shared machine noise only adds time).
+
+use crate::CliError;
+use sphi_core::case::Case;
+use sphi_core::particles::Kind;
+use sphi_core::world::{PhaseTimes, World};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+/// Timed blocks per configuration.
+const BLOCKS: usize = 5;
+
+/// The shipped benchmark case, so that `sphi bench` works from any directory.
+const BENCH_CASE: &str = include_str!("../../../cases/bench_dambreak.toml");
+
+#[derive(clap::Args, Debug, Clone)]
+pub struct BenchArgs {
+    /// Case to time (default: the shipped cases/bench_dambreak.toml)
+    #[arg(long)]
+    pub case: Option<PathBuf>,
+    /// Fluid-particle counts (approximate: the case's spacing is scaled to each)
+    #[arg(long, value_delimiter = ',', default_value = "10000,50000,500000")]
+    pub particles: Vec<usize>,
+    /// Methods: `sph` (the case as written) and `sphi-n<order>-<N_n>` (SPH-i: the pressure
+    /// equation with the thesis's dam-break α, ν = 1e-6, deconvolution order n, N_n neighbours)
+    #[arg(long, value_delimiter = ',', default_value = "sph,sphi-n1-21,sphi-n2-21,sphi-n1-91,sphi-n2-91")]
+    pub methods: Vec<String>,
+    /// Thread counts
+    #[arg(long, value_delimiter = ',', default_value = "1,2")]
+    pub threads: Vec<usize>,
+    /// Wall-clock seconds timed per configuration
+    #[arg(long, default_value_t = 3.0)]
+    pub seconds: f64,
+    /// Fewest timed steps per configuration
+    #[arg(long, default_value_t = 3)]
+    pub min_steps: u64,
+    /// Override a value of the case for every configuration (repeatable)
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+/// The case keys of a method name.
+pub fn method_overrides(method: &str) -> Result<Vec<String>, CliError> {
+    if method == "sph" {
+        return Ok(Vec::new());
+    }
+    let bad = || CliError::Usage(format!("unknown method {method:?}: use sph or sphi-n<order>-<neighbours>, e.g. sphi-n1-21"));
+    let rest = method.strip_prefix("sphi-n").ok_or_else(bad)?;
+    let (n, nn) = rest.split_once('-').ok_or_else(bad)?;
+    let n: usize = n.parse().map_err(|_| bad())?;
+    let nn: f64 = nn.parse().map_err(|_| bad())?;
+    if !(nn.is_finite() && nn > 0.0) {
+        return Err(bad());
+    }
+    Ok(vec![
+        "pressure.model=\"equation\"".into(),
+        format!("sph.order={n}"),
+        format!("sph.neighbours={nn}"),
+        // the thesis's dam-break values (8.2): the diffusion terms of (5.30) and a viscosity
+        "physics.alpha=0.00015".into(),
+        "physics.nu=1e-6".into(),
+    ])
+}
+
+/// One measured configuration.
+#[derive(Clone, Debug)]
+pub struct Measurement {
+    pub method: String,
+    pub threads: usize,
+    pub particles: usize,
+    pub fluid: usize,
+    /// directed neighbour pairs of the last evaluation (each pair counted from both sides)
+    pub pairs: usize,
+    /// steps of the fastest block, whose phases `times` holds
+    pub steps: u64,
+    /// timed steps over all blocks
+    pub total_steps: u64,
+    pub times: PhaseTimes,
+    /// one energy row's diagnostics (turbulence, its totals, the power balance)
+    pub diagnostics: Duration,
+    pub bytes: usize,
+}
+
+impl Measurement {
+    pub fn seconds(&self) -> f64 {
+        self.times.steps.as_secs_f64()
+    }
+    pub fn steps_per_s(&self) -> f64 {
+        self.steps as f64 / self.seconds().max(1e-12)
+    }
+    pub fn particle_steps_per_s(&self) -> f64 {
+        self.steps_per_s() * self.particles as f64
+    }
+    /// neighbour pairs per step (per particle, its neighbour count) × steps/s: the count
+    /// DualSPHysics reports (each step has two right-hand-side evaluations here, as in its
+    /// symplectic scheme)
+    pub fn pairs_per_s(&self) -> f64 {
+        self.steps_per_s() * self.pairs as f64
+    }
+    /// milliseconds per step of one phase
+    fn ms(&self, d: Duration) -> f64 {
+        1e3 * d.as_secs_f64() / self.steps.max(1) as f64
+    }
+}
+
+/// The benchmark case with its spacing scaled to about `fluid` fluid particles.
+fn scaled_case(text: &str, set: &[String], method: &[String], fluid: usize) -> Result<Case, CliError> {
+    let mut keys: Vec<String> = set.to_vec();
+    keys.extend_from_slice(method);
+    let case = Case::from_toml_str(text, &keys).map_err(|e| CliError::Case(format!("benchmark case: {e}")))?;
+    let n0 = sphi_core::setup::build(&case).map_err(CliError::Setup)?.particles.count(Kind::Fluid);
+    if n0 == 0 {
+        return Err(CliError::Case("benchmark case: it has no fluid particles".into()));
+    }
+    let dx = case.particles.spacing * (n0 as f64 / fluid as f64).sqrt();
+    keys.push(format!("particles.spacing={dx:e}"));
+    Case::from_toml_str(text, &keys).map_err(|e| CliError::Case(format!("benchmark case: {e}")))
+}
+
+fn measure(a: &BenchArgs, text: &str, method: &str, threads: usize, fluid: usize) -> Result<Measurement, CliError> {
+    let case = scaled_case(text, &a.set, &method_overrides(method)?, fluid)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| CliError::Usage(format!("cannot start {threads} threads: {e}")))?;
+    pool.install(|| {
+        let mut w: World<2> = sphi_core::setup::build(&case).map_err(CliError::Setup)?;
+        let step = |w: &mut World<2>| w.step().map(|_| ()).map_err(|e| CliError::Solver(format!("{method}, {fluid} particles: {e}")));
+        for _ in 0..2 {
+            step(&mut w)?;
+        }
+        // the machines are shared and noisy: time BLOCKS blocks of steps and keep the
+        // fastest block's phases (noise only ever adds time)
+        let block_seconds = a.seconds / BLOCKS as f64;
+        let block_steps = a.min_steps.div_ceil(BLOCKS as u64).max(1);
+        let (mut best, mut best_steps, mut steps) = (PhaseTimes::default(), 0u64, 0u64);
+        for _ in 0..BLOCKS {
+            w.times = PhaseTimes::default();
+            let started = Instant::now();
+            let mut k = 0;
+            while k < block_steps || started.elapsed().as_secs_f64() < block_seconds {
+                step(&mut w)?;
+                k += 1;
+            }
+            steps += k;
+            let per = |t: &PhaseTimes, k: u64| t.steps.as_secs_f64() / k.max(1) as f64;
+            if best_steps == 0 || per(&w.times, k) < per(&best, best_steps) {
+                (best, best_steps) = (w.times, k);
+            }
+        }
+        let t = Instant::now();
+        let turb = sphi_core::diagnostics::turbulence(&w, None);
+        let _ = sphi_core::diagnostics::turbulence_totals(&w, &turb);
+        let _ = sphi_core::diagnostics::power_balance(&w, false);
+        let diagnostics = t.elapsed();
+        Ok(Measurement {
+            method: method.to_string(),
+            threads,
+            particles: w.particles.len(),
+            fluid: w.particles.count(Kind::Fluid),
+            pairs: w.neighbours.pairs(),
+            steps: best_steps,
+            total_steps: steps,
+            times: best,
+            diagnostics,
+            bytes: w.memory_bytes(),
+        })
+    })
+}
+
+pub fn run(a: &BenchArgs) -> Result<(), CliError> {
+    let text = match &a.case {
+        Some(p) => std::fs::read_to_string(p).map_err(|e| CliError::Usage(format!("cannot read case file {}: {e}", p.display())))?,
+        None => BENCH_CASE.to_string(),
+    };
+    for m in &a.methods {
+        method_overrides(m)?;
+    }
+    if a.threads.iter().any(|&t| t == 0) || a.particles.iter().any(|&n| n == 0) {
+        return Err(CliError::Usage("--threads and --particles must be positive".into()));
+    }
+    if !(a.seconds.is_finite() && a.seconds >= 0.0) {
+        return Err(CliError::Usage("--seconds must be a non-negative number".into()));
+    }
+    println!("# sphi bench ({}, {} available threads)", env!("CARGO_PKG_VERSION"), std::thread::available_parallelism().map_or(0, |n| n.get()));
+    println!();
+    println!("| method | particles (fluid) | neighbours | threads | steps | particle-steps/s | pairs/s | neighbours ms | walls ms | FIT ms | DIT A ms | DIT B ms | integrate ms | step ms | diagnostics ms | bytes/particle | speed-up |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for &n in &a.particles {
+        for m in &a.methods {
+            let mut first: Option<f64> = None;
+            for &t in &a.threads {
+                let r = measure(a, &text, m, t, n)?;
+                let rate = r.particle_steps_per_s();
+                let speedup = match first {
+                    None => {
+                        first = Some(rate);
+                        "1".to_string()
+                    }
+                    Some(r1) => format!("{:.2}", rate / r1),
+                };
+                let tm = &r.times;
+                println!(
+                    "| {} | {} ({}) | {:.1} | {} | {} | {:.3e} | {:.3e} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.1} | {:.0} | {} |",
+                    r.method,
+                    r.particles,
+                    r.fluid,
+                    r.pairs as f64 / r.particles as f64,
+                    r.threads,
+                    r.total_steps,
+                    rate,
+                    r.pairs_per_s(),
+                    r.ms(tm.neighbours),
+                    r.ms(tm.walls),
+                    r.ms(tm.fit),
+                    r.ms(tm.continuity),
+                    r.ms(tm.momentum),
+                    r.ms(tm.integrate()),
+                    r.ms(tm.steps),
+                    1e3 * r.diagnostics.as_secs_f64(),
+                    r.bytes as f64 / r.particles as f64,
+                    speedup
+                );
+            }
+        }
+    }
+    Ok(())
+}
