@@ -7,6 +7,8 @@ docs/VALIDATION.md ("Dam break") and PNG plots into docs/figures/.
 Methods (the `--set` keys each one changes from the case file):
 * wcsph      standard WCSPH: Tait EOS, Monaghan artificial viscosity, no density diffusion
 * delta-sph  the case as shipped: WCSPH + δ-SPH density diffusion (δ = 0.1)
+* delta-sph-nofit  the same without the FIT (sph.fit = false: ⟨ρ_h⟩ = ρ, ũ = u), textbook
+             WCSPH as the reference codes run it (cases/bench_dambreak.toml)
 * les        explicit LES: δ-SPH + a Smagorinsky eddy viscosity (C_s = 0.12), no artificial viscosity
 * sph-i-1    SPH-i n = 1: the pressure equation (5.30) with α, quintic spline, N_n = 19,
              lattice correction, surface fallback, particle shifting
@@ -30,6 +32,7 @@ SPHI_I = ["pressure.model=equation", "sph.kernel=quintic-spline", "sph.neighbour
 METHODS = {
     "wcsph": ["pressure.delta=0.0"],
     "delta-sph": [],
+    "delta-sph-nofit": ["sph.fit=false"],
     "les": ["viscosity.smagorinsky=0.12", "viscosity.artificial=0.0"],
     "sph-i-1": SPHI_I + ["sph.order=1"],
     "sph-i-2": SPHI_I + ["sph.order=2"],

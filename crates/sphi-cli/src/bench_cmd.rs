@@ -29,9 +29,10 @@ pub struct BenchArgs {
     /// Fluid-particle counts (approximate: the case's spacing is scaled to each)
     #[arg(long, value_delimiter = ',', default_value = "10000,50000,500000")]
     pub particles: Vec<usize>,
-    /// Methods: `sph` (the case as written) and `sphi-n<order>-<N_n>` (SPH-i: the pressure
-    /// equation with the thesis's dam-break α, ν = 1e-6, deconvolution order n, N_n neighbours)
-    #[arg(long, value_delimiter = ',', default_value = "sph,sphi-n1-21,sphi-n2-21,sphi-n1-91,sphi-n2-91")]
+    /// Methods: `sph` (the case as written: standard SPH), `sph-<N_n>` (the same with N_n
+    /// neighbours) and `sphi-n<order>-<N_n>` (SPH-i: the FIT, the pressure equation with the
+    /// thesis's dam-break α, ν = 1e-6, deconvolution order n, N_n neighbours)
+    #[arg(long, value_delimiter = ',', default_value = "sph,sphi-n1-21,sphi-n2-21,sph-91,sphi-n1-91,sphi-n2-91")]
     pub methods: Vec<String>,
     /// Thread counts
     #[arg(long, value_delimiter = ',', default_value = "1,2")]
@@ -49,19 +50,28 @@ pub struct BenchArgs {
 
 /// The case keys of a method name.
 pub fn method_overrides(method: &str) -> Result<Vec<String>, CliError> {
+    let bad = || CliError::Usage(format!("unknown method {method:?}: use sph, sph-<neighbours> or sphi-n<order>-<neighbours>, e.g. sph-91, sphi-n1-21"));
+    let count = |s: &str| -> Result<f64, CliError> {
+        let nn: f64 = s.parse().map_err(|_| bad())?;
+        if nn.is_finite() && nn > 0.0 {
+            Ok(nn)
+        } else {
+            Err(bad())
+        }
+    };
     if method == "sph" {
         return Ok(Vec::new());
     }
-    let bad = || CliError::Usage(format!("unknown method {method:?}: use sph or sphi-n<order>-<neighbours>, e.g. sphi-n1-21"));
+    if let Some(nn) = method.strip_prefix("sph-") {
+        return Ok(vec![format!("sph.neighbours={}", count(nn)?)]);
+    }
     let rest = method.strip_prefix("sphi-n").ok_or_else(bad)?;
     let (n, nn) = rest.split_once('-').ok_or_else(bad)?;
     let n: usize = n.parse().map_err(|_| bad())?;
-    let nn: f64 = nn.parse().map_err(|_| bad())?;
-    if !(nn.is_finite() && nn > 0.0) {
-        return Err(bad());
-    }
+    let nn = count(nn)?;
     Ok(vec![
         "pressure.model=\"equation\"".into(),
+        "sph.fit=true".into(),
         format!("sph.order={n}"),
         format!("sph.neighbours={nn}"),
         // the thesis's dam-break values (8.2): the diffusion terms of (5.30) and a viscosity

@@ -398,6 +398,10 @@ pub struct Sph {
     pub h: Option<f64>,
     #[serde(default)]
     pub neighbour_search: crate::neighbours::Backend,
+    /// the FIT (5.24)–(5.28) at every evaluation; `false` (order 0 only) is textbook WCSPH:
+    /// ⟨ρ_h⟩ = ρ, ⟨p_h⟩ = p, ũ = u
+    #[serde(default = "yes")]
+    pub fit: bool,
     /// Verlet skin of the neighbour lists, a fraction of the support radius (0 = a fresh
     /// search at every evaluation; results are the same either way)
     #[serde(default = "d_skin")]
@@ -441,6 +445,7 @@ impl Default for Sph {
             h: None,
             neighbour_search: Default::default(),
             neighbour_skin: d_skin(),
+            fit: true,
             motion: d_motion(),
             surface_fallback: 0.0,
             lattice_correction: false,
@@ -964,6 +969,12 @@ impl Case {
         nonneg("sph.surface_fallback", s.surface_fallback)?;
         if s.surface_fallback > 1.0 {
             return Err(invalid("sph.surface_fallback", format!("must be in [0, 1], got {}", s.surface_fallback)));
+        }
+        if !s.fit && s.order > 0 {
+            return Err(invalid("sph.fit", format!("false (standard SPH without the FIT) needs sph.order = 0, got {}: SPH-i de-filters the FIT's fields", s.order)));
+        }
+        if !s.fit && s.surface_fallback > 0.0 {
+            return Err(invalid("sph.fit", "false needs sph.surface_fallback = 0 (the fallback to φ_0 = w is what order 0 already is)"));
         }
         nonneg("pressure.delta", self.pressure.delta)?;
         if self.pressure.delta > 1.0 {

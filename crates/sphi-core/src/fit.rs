@@ -12,7 +12,14 @@ use crate::particles::Vector;
 use crate::world::World;
 use rayon::prelude::*;
 
+/// The FIT, or with `sph.fit = false` (order 0 only) standard SPH without it: the smoothed
+/// fields are the fields themselves, ⟨ρ_h⟩ = ρ, ⟨p_h⟩ = p, ũ = u, as in textbook WCSPH (for
+/// n = 0 the deconvolution is the identity; the FIT's smoothing is an O(h²) filter standard
+/// SPH does not apply). The completeness Σ_j w_ij dΩ_j is then summed only when shifting
+/// reads it (the surface fallback, its other reader, is refused with that option).
 pub fn smooth<const D: usize>(world: &mut World<D>) {
+    let fit = world.params.fit;
+    let completeness = fit || world.params.shifting > 0.0;
     let h = world.params.h;
     let inv_h = 1.0 / h;
     let inv_hd = 1.0 / h.powi(D as i32);
@@ -29,8 +36,12 @@ pub fn smooth<const D: usize>(world: &mut World<D>) {
         .zip(p.vel_s.par_iter_mut().zip(p.completeness.par_iter_mut()))
         .enumerate()
         .for_each(|(i, ((rs, ps), (us, cs)))| {
+            *cs = 1.0;
             if !kind[i].is_fluid() {
-                *cs = 1.0;
+                return;
+            }
+            (*rs, *ps, *us) = (rho[i], pr[i], vel[i]);
+            if !completeness {
                 return;
             }
             let mut sum_w = w0 * vols[i];
@@ -47,15 +58,19 @@ pub fn smooth<const D: usize>(world: &mut World<D>) {
                 let w = table.eval(r * inv_h).w * inv_hd;
                 let vol = vols[j];
                 sum_w += w * vol;
-                d_rho += (rho[i] - rho[j]) * w * vol;
-                d_p += (pr[i] - pr[j]) * w * vol;
-                if kind[j].is_fluid() {
-                    d_u += (vel[i] - vel[j]) * (mass[j] * w);
+                if fit {
+                    d_rho += (rho[i] - rho[j]) * w * vol;
+                    d_p += (pr[i] - pr[j]) * w * vol;
+                    if kind[j].is_fluid() {
+                        d_u += (vel[i] - vel[j]) * (mass[j] * w);
+                    }
                 }
             }
             *cs = sum_w;
-            *rs = rho[i] - d_rho;
-            *ps = pr[i] - d_p;
-            *us = vel[i] - d_u / *rs;
+            if fit {
+                *rs = rho[i] - d_rho;
+                *ps = pr[i] - d_p;
+                *us = vel[i] - d_u / *rs;
+            }
         });
 }

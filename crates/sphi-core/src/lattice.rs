@@ -39,6 +39,7 @@ pub fn quiet_params<const D: usize>(dx: f64, h: f64, c: f64) -> Params<D> {
         artificial_all_pairs: false,
         artificial_walls: true,
         motion: Motion::Defiltered,
+        fit: true,
         surface_fallback: 0.0,
         shifting: 0.0,
         shifting_surface: 0.95,

@@ -167,6 +167,8 @@ pub struct Params<const D: usize> {
     /// apply it to fluid–boundary pairs too (`viscosity.artificial_walls`)
     pub artificial_walls: bool,
     pub motion: Motion,
+    /// run the FIT (false: order 0 without it, ⟨ρ_h⟩ = ρ, ⟨p_h⟩ = p, ũ = u)
+    pub fit: bool,
     /// particles whose kernel completeness is below this use φ_0 = w instead of φ_n
     /// (0 = never): the deconvolution assumes a full support (the surface term of (5.15))
     pub surface_fallback: f64,

@@ -188,6 +188,8 @@ pub struct World<const D: usize> {
     /// dΩ_j = m_j/ρ_j of every particle, set by each evaluation once the walls' ρ is known
     /// (one division per particle instead of one per pair and pass)
     pub(crate) vol: Vec<f64>,
+    /// the fields the DIT passes read, packed per particle (`dit::pack`)
+    pub(crate) side: Vec<crate::dit::Side<D>>,
 }
 
 impl<const D: usize> World<D> {
@@ -227,6 +229,7 @@ impl<const D: usize> World<D> {
             reorder_scratch: Default::default(),
             times: PhaseTimes::default(),
             vol: Vec::new(),
+            side: Vec::new(),
             neighbour_skin: 0.0,
             skin: Skin::default(),
         };
@@ -245,7 +248,7 @@ impl<const D: usize> World<D> {
             + bytes_of(&r.paddle_power) + bytes_of(&r.dp_diffusion);
         let s = &self.saved;
         let saved = bytes_of(&s.pos) + bytes_of(&s.vel) + bytes_of(&s.rho) + bytes_of(&s.p);
-        let other = bytes_of(&self.vol) + bytes_of(&self.scratch.0) + bytes_of(&self.scratch.1) + bytes_of(&self.keep) + bytes_of(&self.shifts)
+        let other = bytes_of(&self.vol) + bytes_of(&self.side) + bytes_of(&self.scratch.0) + bytes_of(&self.scratch.1) + bytes_of(&self.keep) + bytes_of(&self.shifts)
             + bytes_of(&self.reorder_keys) + bytes_of(&self.reorder_perm) + self.reorder_scratch.memory_bytes();
         self.particles.memory_bytes() + rates + saved + other + self.neighbours.memory_bytes() + self.skin.memory_bytes() + self.search.memory_bytes()
     }
@@ -285,10 +288,18 @@ impl<const D: usize> World<D> {
         vol.par_iter_mut().enumerate().for_each(|(i, v)| *v = pt.mass[i] / pt.rho[i]);
         let t2 = Instant::now();
         fit::smooth(self);
+        dit::pack(self);
         let t3 = Instant::now();
-        dit::continuity_and_pressure(self);
-        let t4 = Instant::now();
-        dit::momentum(self);
+        let t4;
+        if dit::inviscid(&self.params) {
+            // σ ≡ 0: one loop over the pairs for both passes (same results)
+            dit::continuity_and_momentum(self);
+            t4 = Instant::now();
+        } else {
+            dit::continuity_and_pressure(self);
+            t4 = Instant::now();
+            dit::momentum(self);
+        }
         let t5 = Instant::now();
         let tm = &mut self.times;
         tm.neighbours += t1 - t0;

@@ -355,3 +355,44 @@ fn neighbour_skin_does_not_change_results() {
     assert!(fresh.1.iter().any(|v| v.norm() > 0.3), "the column has not collapsed");
     assert!(fresh == skin, "the skin changed the results");
 }
+
+/// `sph.fit = false` (order 0): textbook WCSPH. With the FIT a quadratic density is
+/// smoothed, ⟨ρ⟩ − ρ = −Σ_j (ρ_i − ρ_j) w_ij dΩ_j = a h² M₂ > 0 for ρ = ρ0 + a x²
+/// (M₂ = ∫ q_x² w d²q); without it ⟨ρ_h⟩ = ρ, ũ = u exactly, and the continuity equation
+/// is the textbook one: dρ/dt = −ρ β ∇·u for a linear u.
+#[test]
+fn without_the_fit_the_smoothed_fields_are_the_fields() {
+    let mut w = world(0);
+    let (beta, _) = lattice_moments(&w.table, w.params.h);
+    let a = 3.0e3;
+    for i in 0..w.particles.len() {
+        let x = w.particles.pos[i];
+        w.particles.rho[i] = 1000.0 + a * x[0] * x[0];
+        w.particles.mass[i] = w.particles.rho[i] * DX * DX;
+    }
+    w.evaluate();
+    let inner = interior(&w);
+    let lift = |w: &World<2>| inner.iter().map(|&i| w.particles.rho_s[i] - w.particles.rho[i]).fold(f64::INFINITY, f64::min);
+    // M₂ of the rational p = 9 kernel is about 0.1–0.2 (in units of h²): the FIT lifts ρ
+    assert!(lift(&w) > 0.05 * a * w.params.h * w.params.h, "FIT: ⟨ρ⟩ − ρ = {}", lift(&w));
+    w.params.fit = false;
+    w.evaluate();
+    for &i in &inner {
+        assert_eq!(w.particles.rho_s[i], w.particles.rho[i]);
+        assert_eq!(w.particles.p_s[i], w.particles.p[i]);
+        assert_eq!(w.particles.vel_s[i], w.particles.vel[i]);
+    }
+    // uniform density, linear velocity: dρ/dt = −ρ D(u) with D(u) = β ∇·u
+    let mut w = world(0);
+    w.params.fit = false;
+    let m = nalgebra::Matrix2::new(0.3, -0.2, 0.5, 0.1);
+    for i in 0..w.particles.len() {
+        w.particles.vel[i] = m * w.particles.pos[i];
+    }
+    w.evaluate();
+    for &i in &interior(&w) {
+        let expect = -w.particles.rho[i] * beta * m.trace();
+        assert!((w.rates.drho[i] - expect).abs() < 1e-9 * expect.abs(), "dρ/dt {} vs {expect}", w.rates.drho[i]);
+        assert_eq!(w.particles.vel_s[i], w.particles.vel[i]);
+    }
+}
