@@ -30,8 +30,8 @@ pub struct BenchArgs {
     #[arg(long, value_delimiter = ',', default_value = "10000,50000,500000")]
     pub particles: Vec<usize>,
     /// Methods: `sph` (the case as written: standard SPH), `sph-<N_n>` (the same with N_n
-    /// neighbours) and `sphi-n<order>-<N_n>` (SPH-i: the FIT, the pressure equation with the
-    /// thesis's dam-break α, ν = 1e-6, deconvolution order n, N_n neighbours)
+    /// neighbours) and `sphi-n<order>-<N_n>` (SPH-i: the FIT, the rational kernel p = 9, the
+    /// pressure equation with the thesis's dam-break α, ν = 1e-6, order n, N_n neighbours)
     #[arg(long, value_delimiter = ',', default_value = "sph,sphi-n1-21,sphi-n2-21,sph-91,sphi-n1-91,sphi-n2-91")]
     pub methods: Vec<String>,
     /// Thread counts
@@ -72,6 +72,9 @@ pub fn method_overrides(method: &str) -> Result<Vec<String>, CliError> {
     Ok(vec![
         "pressure.model=\"equation\"".into(),
         "sph.fit=true".into(),
+        // the thesis's kernel (rational, p = 9: support 2h like Wendland C2, and smooth
+        // enough for n = 2, which Wendland C2 is not)
+        "sph.kernel=\"rational\"".into(),
         format!("sph.order={n}"),
         format!("sph.neighbours={nn}"),
         // the thesis's dam-break values (8.2): the diffusion terms of (5.30) and a viscosity
@@ -97,6 +100,8 @@ pub struct Measurement {
     /// one energy row's diagnostics (turbulence, its totals, the power balance)
     pub diagnostics: Duration,
     pub bytes: usize,
+    /// why the run stopped before all blocks were timed
+    pub failed: Option<String>,
 }
 
 impl Measurement {
@@ -143,21 +148,30 @@ fn measure(a: &BenchArgs, text: &str, method: &str, threads: usize, fluid: usize
         .map_err(|e| CliError::Usage(format!("cannot start {threads} threads: {e}")))?;
     pool.install(|| {
         let mut w: World<2> = sphi_core::setup::build(&case).map_err(CliError::Setup)?;
-        let step = |w: &mut World<2>| w.step().map(|_| ()).map_err(|e| CliError::Solver(format!("{method}, {fluid} particles: {e}")));
-        for _ in 0..2 {
-            step(&mut w)?;
-        }
+        // a method that diverges (SPH-i n ≥ 2, issue 3) is reported with the blocks timed
+        // before it did, not an error that ends the table
+        let mut failed: Option<String> = None;
+        let mut step = |w: &mut World<2>| match w.step() {
+            Ok(_) => true,
+            Err(e) => {
+                failed = Some(format!("diverged: {e}"));
+                false
+            }
+        };
+        let warm = (0..2).all(|_| step(&mut w));
         // the machines are shared and noisy: time BLOCKS blocks of steps and keep the
         // fastest block's phases (noise only ever adds time)
         let block_seconds = a.seconds / BLOCKS as f64;
         let block_steps = a.min_steps.div_ceil(BLOCKS as u64).max(1);
         let (mut best, mut best_steps, mut steps) = (PhaseTimes::default(), 0u64, 0u64);
-        for _ in 0..BLOCKS {
+        'blocks: for _ in 0..if warm { BLOCKS } else { 0 } {
             w.times = PhaseTimes::default();
             let started = Instant::now();
             let mut k = 0;
             while k < block_steps || started.elapsed().as_secs_f64() < block_seconds {
-                step(&mut w)?;
+                if !step(&mut w) {
+                    break 'blocks; // an unfinished block is not timed
+                }
                 k += 1;
             }
             steps += k;
@@ -182,6 +196,7 @@ fn measure(a: &BenchArgs, text: &str, method: &str, threads: usize, fluid: usize
             times: best,
             diagnostics,
             bytes: w.memory_bytes(),
+            failed,
         })
     })
 }
@@ -202,13 +217,18 @@ pub fn run(a: &BenchArgs) -> Result<(), CliError> {
     }
     println!("# sphi bench ({}, {} available threads)", env!("CARGO_PKG_VERSION"), std::thread::available_parallelism().map_or(0, |n| n.get()));
     println!();
-    println!("| method | particles (fluid) | neighbours | threads | steps | particle-steps/s | pairs/s | neighbours ms | walls ms | FIT ms | DIT A ms | DIT B ms | integrate ms | step ms | diagnostics ms | bytes/particle | speed-up |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| method | particles (fluid) | neighbours | threads | steps | particle-steps/s | pairs/s | neighbours ms | walls ms | FIT ms | DIT A ms | DIT B ms | integrate ms | step ms | diagnostics ms | bytes/particle | speed-up | notes |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for &n in &a.particles {
         for m in &a.methods {
             let mut first: Option<f64> = None;
             for &t in &a.threads {
                 let r = measure(a, &text, m, t, n)?;
+                let note = r.failed.clone().unwrap_or_default();
+                if r.steps == 0 {
+                    println!("| {m} | {} ({}) | — | {t} | 0 | — | — | — | — | — | — | — | — | — | — | — | — | {note} |", r.particles, r.fluid);
+                    continue;
+                }
                 let rate = r.particle_steps_per_s();
                 let speedup = match first {
                     None => {
@@ -219,7 +239,7 @@ pub fn run(a: &BenchArgs) -> Result<(), CliError> {
                 };
                 let tm = &r.times;
                 println!(
-                    "| {} | {} ({}) | {:.1} | {} | {} | {:.3e} | {:.3e} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.1} | {:.0} | {} |",
+                    "| {} | {} ({}) | {:.1} | {} | {} | {:.3e} | {:.3e} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.1} | {:.0} | {} | {} |",
                     r.method,
                     r.particles,
                     r.fluid,
@@ -237,7 +257,8 @@ pub fn run(a: &BenchArgs) -> Result<(), CliError> {
                     r.ms(tm.steps),
                     1e3 * r.diagnostics.as_secs_f64(),
                     r.bytes as f64 / r.particles as f64,
-                    speedup
+                    speedup,
+                    note
                 );
             }
         }

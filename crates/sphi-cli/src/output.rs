@@ -367,6 +367,18 @@ impl RunOutput {
             "neighbour_search": w.neighbour_search_name(),
             "mean_neighbours": w.neighbours.pairs() as f64 / w.particles.len().max(1) as f64,
             "snapshots": self.snapshots.len(),
+            // where this process's time went (a resumed run counts from the resume)
+            "phase_seconds": {
+                "neighbours": w.times.neighbours.as_secs_f64(),
+                "walls": w.times.walls.as_secs_f64(),
+                "fit": w.times.fit.as_secs_f64(),
+                "dit_a": w.times.continuity.as_secs_f64(),
+                "dit_b": w.times.momentum.as_secs_f64(),
+                "integrate": w.times.integrate().as_secs_f64(),
+                "steps": w.times.steps.as_secs_f64(),
+                "evaluations": w.times.evaluations,
+                "neighbour_searches": w.times.rebuilds,
+            },
         });
         let mut v = v;
         // the measured part reads probes.csv and energy.csv back: only when the run ends,

@@ -244,3 +244,33 @@ file = "layout.h5"
     assert!(out.join("initial.h5").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `sphi bench`: one row per method and thread count; the standard-SPH row has the
+/// neighbour count of h = 1.414 Δx (20 on the square lattice inside the water, fewer at
+/// the surface and walls), its phases add up to at most the step, and the memory per
+/// particle is the solver's (hundreds of bytes, not zero, not megabytes). A method name it
+/// does not know is an error that names it.
+#[test]
+fn bench_times_the_phases() {
+    let (code, out, err) = sphi(&["bench", "--particles", "3000", "--methods", "sph,sphi-n1-21", "--threads", "1,2", "--seconds", "0.2"]);
+    assert_eq!(code, 0, "{err}");
+    let rows: Vec<Vec<String>> = out
+        .lines()
+        .filter(|l| l.starts_with("| sph"))
+        .map(|l| l.split('|').map(|c| c.trim().to_string()).collect())
+        .collect();
+    assert_eq!(rows.len(), 4, "{out}");
+    let num = |r: &Vec<String>, k: usize| r[k].parse::<f64>().unwrap_or_else(|_| panic!("column {k} of {r:?}"));
+    for r in &rows {
+        // columns: 1 method, 3 neighbours, 8–13 phases, 14 step, 16 bytes/particle
+        let phases: f64 = (8..=13).map(|k| num(r, k)).sum();
+        assert!(phases <= num(r, 14) * 1.001 + 0.01, "phases {phases} > step {}: {r:?}", num(r, 14));
+        assert!(num(r, 16) > 200.0 && num(r, 16) < 5000.0, "{r:?}");
+        assert!(num(r, 6) > 0.0, "{r:?}");
+    }
+    let nb = num(&rows[0], 3);
+    assert!(rows[0][1] == "sph" && (14.0..=20.5).contains(&nb), "{:?}", rows[0]);
+    let (code, _, err) = sphi(&["bench", "--methods", "sph-fast"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("sph-fast") && !err.contains("panicked"), "{err}");
+}
