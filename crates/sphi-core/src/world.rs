@@ -99,7 +99,7 @@ impl<const D: usize> Rates<D> {
 /// `sphi bench`; a few `Instant::now()` calls per evaluation, nothing measurable).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PhaseTimes {
-    /// neighbour-list rebuilds
+    /// neighbour lists: the Verlet filter and, when due, the search
     pub neighbours: Duration,
     /// the walls' extrapolated state (`boundary::update_wall_state`)
     pub walls: Duration,
@@ -113,7 +113,7 @@ pub struct PhaseTimes {
     pub steps: Duration,
     /// right-hand-side evaluations
     pub evaluations: u64,
-    /// of which with a rebuilt neighbour list
+    /// of which ran the neighbour search (the others only filtered the Verlet candidates)
     pub rebuilds: u64,
 }
 
