@@ -95,7 +95,12 @@ def test_ctrl_c_stops_cleanly(tmp_path):
     """SIGINT to a Python process running sphi.run: KeyboardInterrupt, and the run's files
     are complete and loadable with status 'interrupted'."""
     out = tmp_path / "int"
+    # A process started in the background by a non-interactive shell (CI runners, nohup)
+    # inherits SIGINT ignored, and Python then installs no KeyboardInterrupt handler; an
+    # interactive session always has it, so the child installs it, as a terminal would give.
     script = textwrap.dedent(f"""
+        import signal
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         import sphi
         c = sphi.Case.from_toml({str(CASE)!r}).set("time.end", 100.0).set("output.snapshot_every", 0.001)
         try:
