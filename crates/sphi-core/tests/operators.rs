@@ -67,6 +67,15 @@ fn interior(w: &World<2>) -> Vec<usize> {
         .collect()
 }
 
+/// ρ = 1000 + a x² with each particle's mass ρ Δx² (its volume stays Δx²).
+fn quadratic_density(w: &mut World<2>, a: f64) {
+    for i in 0..w.particles.len() {
+        let x = w.particles.pos[i];
+        w.particles.rho[i] = 1000.0 + a * x[0] * x[0];
+        w.particles.mass[i] = w.particles.rho[i] * DX * DX;
+    }
+}
+
 fn consistency_bound(n: usize) -> f64 {
     [1e-4, 1e-3, 1e-2][n]
 }
@@ -192,11 +201,7 @@ fn density_diffusion_is_a_laplacian() {
     let (_, lam) = lattice_moments(&w.table, w.params.h); // n = 0: the table's ∇φ is ∇w
     w.params.density_diffusion = 0.1;
     let a = 3.0e3;
-    for i in 0..w.particles.len() {
-        let x = w.particles.pos[i];
-        w.particles.rho[i] = 1000.0 + a * x[0] * x[0];
-        w.particles.mass[i] = w.particles.rho[i] * DX * DX;
-    }
+    quadratic_density(&mut w, a);
     w.evaluate();
     let expect = 0.1 * w.params.h * w.params.c * lam * 2.0 * a;
     for &i in &interior(&w) {
@@ -365,11 +370,7 @@ fn without_the_fit_the_smoothed_fields_are_the_fields() {
     let mut w = world(0);
     let (beta, _) = lattice_moments(&w.table, w.params.h);
     let a = 3.0e3;
-    for i in 0..w.particles.len() {
-        let x = w.particles.pos[i];
-        w.particles.rho[i] = 1000.0 + a * x[0] * x[0];
-        w.particles.mass[i] = w.particles.rho[i] * DX * DX;
-    }
+    quadratic_density(&mut w, a);
     w.evaluate();
     let inner = interior(&w);
     let lift = |w: &World<2>| inner.iter().map(|&i| w.particles.rho_s[i] - w.particles.rho[i]).fold(f64::INFINITY, f64::min);
