@@ -209,7 +209,7 @@ pub fn run(a: &BenchArgs) -> Result<(), CliError> {
     for m in &a.methods {
         method_overrides(m)?;
     }
-    if a.threads.iter().any(|&t| t == 0) || a.particles.iter().any(|&n| n == 0) {
+    if a.threads.contains(&0) || a.particles.contains(&0) {
         return Err(CliError::Usage("--threads and --particles must be positive".into()));
     }
     if !(a.seconds.is_finite() && a.seconds >= 0.0) {
