@@ -5,11 +5,12 @@ docs/figures/.
     python3 scripts/wetbed_validate.py [--spacing DX] [--out runs/validate/wetbed] [--report-only]
 
 Table: particles, status, lost particles, wall time, the mixing measure and the interface
-tilt (degrees from the vertical, + = upper end downstream; from the snapshots nearest
-t = 0.3 and 0.6 s) at t = 0.3 and 0.6 s.
+tilt (the mean angle from the vertical along the interface away from the walls, + = leaning
+downstream, 90 = reservoir water lying on bed water; sphi_core::diagnostics::mixing, here
+recomputed from the snapshots nearest t = 0.3 and 0.6 s) at t = 0.3 and 0.6 s.
 Plots: particles coloured by flag at t = 0.1962, 0.2616, 0.3270, 0.392 s for d = 0.015 m
 (Fig 8.25), at t = 0.3 and 0.6 s for all depths (Figs 8.26–8.27), and the mixing measure
-and tilt against time for the four depths on one figure. Needs matplotlib and h5py.
+and tilt against time for the four depths on one figure. Needs matplotlib, h5py and scipy.
 """
 
 import argparse
@@ -31,28 +32,56 @@ def at(series, t, name):
     return series[name][k], ts[k]
 
 
-def tilt(g):
-    """The interface tilt of a snapshot, as sphi_core::diagnostics::mixing defines it."""
+def interface_tilt(g, h, kernel="wendland-c2"):
+    """The interface tilt of a snapshot group g, as sphi_core::diagnostics::mixing defines it
+    (docs/THEORY.md, "Gates and mixing"): the mean angle from the vertical along the
+    interface between particles away from the walls, from each interface particle's colour
+    gradient corrected to be exact for linear fields. A twin of the Rust code, so that runs
+    written before the definition changed can be reported with it; tests/test_wetbed.py
+    checks that the two agree. Needs scipy."""
     import numpy as np
+    from scipy.spatial import cKDTree
 
-    inter = g["interface"][:] == 1
-    y = np.sort(g["position"][:][inter, 1])
-    if len(y) < 10:
-        return float("nan")
-    y_lo, y_hi = y[int(0.1 * (len(y) - 1))], y[int(0.9 * (len(y) - 1))]
-    p = g["position"][:][inter]
-    lo, hi = p[p[:, 1] <= y_lo], p[p[:, 1] >= y_hi]
-    x0, y0 = lo.mean(0)
-    x1, y1 = hi.mean(0)
-    return float(np.degrees(np.arctan((x1 - x0) / (y1 - y0)))) if y1 > y0 else float("nan")
+    if kernel != "wendland-c2":
+        raise ValueError(f"interface_tilt knows the Wendland C2 kernel only, not {kernel}")
+    kind, flag, pos = g["kind"][:], g["flag"][:], g["position"][:]
+    body = (kind == 0) & (np.abs(flag) == 1)
+    vol = g["mass"][:] / g["density"][:]
+    tree = cKDTree(pos)
+    radius = 2.0 * h
+    nbrs = tree.query_ball_point(pos, radius)
+    free = np.array([all(kind[j] == 0 for j in js) for js in nbrs])
+    colour = (flag == 1).astype(float)
+    num = den = 0.0
+    for i in np.flatnonzero(body & (g["interface"][:] == 1) & free):
+        js = np.array([j for j in nbrs[i] if j != i and body[j]])
+        if not any(flag[j] != flag[i] and free[j] for j in js):
+            continue
+        r = pos[js] - pos[i]  # r_j − r_i
+        d = np.linalg.norm(r, axis=1)
+        q = d / h
+        # ∇_i w_ij ∝ w'(q) (r_i − r_j)/r, w ∝ (1 − q/2)⁴ (2q + 1): the constant cancels in M⁻¹ g
+        gw = (-5.0 * q * (1.0 - q / 2.0) ** 3 / d)[:, None] * (-r) * vol[js][:, None]
+        grad_sum = ((colour[js] - colour[i])[:, None] * gw).sum(0)
+        m = np.einsum("ja,jb->ab", gw, r)
+        try:
+            grad = np.linalg.solve(m, grad_sum)
+        except np.linalg.LinAlgError:
+            continue
+        w = np.linalg.norm(grad) * vol[i]
+        num += w * np.degrees(np.arctan2(grad[1], -grad[0]))
+        den += w
+    return num / den if den > 0.0 else float("nan")
 
 
 def snapshot_tilts(d):
+    """(times, tilts) of a run's snapshots, from interface_tilt."""
     import h5py
 
+    s = json.loads((d / "summary.json").read_text())
     with h5py.File(d / "particles.h5", "r") as h5:
         names = sorted(k for k in h5 if k.startswith("snapshot_"))
-        return [h5[n].attrs["time"] for n in names], [tilt(h5[n]) for n in names]
+        return [h5[n].attrs["time"] for n in names], [interface_tilt(h5[n], s["h"], s["kernel"]) for n in names]
 
 
 def table(runs):
@@ -65,8 +94,8 @@ def table(runs):
         e = columns(d / "energy.csv")
         m3, _ = at(e, 0.3, "mixing")
         m6, _ = at(e, 0.6, "mixing")
-        # the tilt from the snapshots' interface markers (the definition of
-        # diagnostics::mixing), so that runs written before it changed report it too
+        # the tilt recomputed from the snapshots (interface_tilt), so that runs written
+        # before its definition changed report the current one
         ts, th = snapshot_tilts(d)
         t3, _ = at({"time": ts, "t": th}, 0.3, "t")
         t6, _ = at({"time": ts, "t": th}, 0.6, "t")

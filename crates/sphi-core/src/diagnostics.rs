@@ -397,47 +397,70 @@ pub struct Mixing {
     /// per fluid particle: 1 if a fluid particle of the other flag is within the kernel
     /// support (the interface), else 0
     pub interface: Vec<i32>,
-    /// angle of the interface from the vertical (degrees): of the line from the mean
-    /// position of its lowest tenth (interface particles at or below the 10th percentile of
-    /// their heights) to that of its highest tenth (at or above the 90th), positive when the
-    /// upper end lies downstream (+x); NaN with fewer than 10 interface particles or no height
+    /// the interface's mean angle from the vertical (degrees) along its length, away from
+    /// the walls: positive when the interface leans downstream (its upper end at larger x,
+    /// the reservoir water over the bed water), 90 where the reservoir water lies flat on the
+    /// bed water; NaN without such particles. See [`mixing`]
     pub tilt_deg: f64,
     pub interface_particles: usize,
 }
 
 /// The mixing diagnostics of the fluid particles flagged ±1 (others are ignored), with
 /// mixing cells of side `cell`.
+///
+/// The tilt is measured from the colour field c (1 on the +1 body, 0 on the −1 body): at
+/// each interface particle i the gradient of c, corrected so that it is exact for linear
+/// fields at truncated supports (the bed, the free surface),
+///   ∇c_i = M_i⁻¹ Σ_j (c_j − c_i) ∇_i w_ij dΩ_j,  M_i = Σ_j ∇_i w_ij ⊗ (r_j − r_i) dΩ_j,
+/// gives the interface normal m = −∇c (from the +1 body into the −1 body) and its local angle
+/// from the vertical θ_i = atan2(−m_y, m_x): 0 for a vertical interface with the +1 body
+/// upstream, θ for a straight interface leaning downstream by θ, 90° where +1 lies on top of
+/// −1. Weighting by |∇c_i| dΩ_i (their sum is the interface length, ∫|∇c| dA) makes the tilt
+/// the mean of θ along the interface. It counts the interface between particles away from
+/// the walls only (i and a partner of the other flag without a boundary particle within
+/// their supports): in the deep-bed runs the bed keeps a film of bed water one or two
+/// particles thick under the advancing reservoir water, whose flat interface would otherwise
+/// dominate the mean (docs/THEORY.md, "Gates and mixing"). A sum of the normals
+/// instead (the mean normal) would give the chord from the interface's lowest to its highest
+/// end, which a thin layer riding on top dominates.
 pub fn mixing(world: &World<2>, cell: f64) -> Mixing {
     let pt = &world.particles;
     let body = |i: usize| pt.kind[i].is_fluid() && (pt.flag[i] == 1 || pt.flag[i] == -1);
     let mut out = Mixing { interface: vec![0; pt.len()], ..Default::default() };
-    let mut ys: Vec<f64> = Vec::new();
     for i in 0..pt.len() {
         if body(i) && world.neighbours.of(i).iter().any(|&j| body(j as usize) && pt.flag[j as usize] != pt.flag[i]) {
             out.interface[i] = 1;
-            ys.push(pt.pos[i][1]);
+            out.interface_particles += 1;
         }
     }
-    out.interface_particles = ys.len();
-    out.tilt_deg = f64::NAN;
-    if ys.len() >= 10 {
-        ys.sort_by(f64::total_cmp);
-        let (y_lo, y_hi) = (ys[(0.1 * (ys.len() - 1) as f64) as usize], ys[(0.9 * (ys.len() - 1) as f64) as usize]);
-        let mean = |sel: &dyn Fn(f64) -> bool| {
-            let (mut sx, mut sy, mut n) = (0.0, 0.0, 0.0);
-            for i in (0..pt.len()).filter(|&i| out.interface[i] == 1 && sel(pt.pos[i][1])) {
-                sx += pt.pos[i][0];
-                sy += pt.pos[i][1];
-                n += 1.0;
+    let ctx = crate::dit::Ctx::of(world);
+    let colour = |i: usize| if pt.flag[i] == 1 { 1.0 } else { 0.0 };
+    let (mut sum_theta, mut length) = (0.0, 0.0);
+    // away from the walls: no boundary particle within the support; an interface particle
+    // counts if it and one of its partners of the other flag are
+    let free = |i: usize| !world.neighbours.of(i).iter().any(|&j| !pt.kind[j as usize].is_fluid());
+    let counts = |i: usize| {
+        free(i) && world.neighbours.of(i).iter().any(|&j| body(j as usize) && pt.flag[j as usize] != pt.flag[i] && free(j as usize))
+    };
+    for i in (0..pt.len()).filter(|&i| out.interface[i] == 1 && counts(i)) {
+        let (mut g, mut m) = (Vector::<2>::zeros(), nalgebra::Matrix2::<f64>::zeros());
+        for &j in world.neighbours.of(i) {
+            let j = j as usize;
+            if !body(j) {
+                continue;
             }
-            (sx / n, sy / n)
-        };
-        let (x0, y0) = mean(&|y| y <= y_lo);
-        let (x1, y1) = mean(&|y| y >= y_hi);
-        if y1 > y0 {
-            out.tilt_deg = ((x1 - x0) / (y1 - y0)).atan().to_degrees();
+            let q = ctx.pair(i, j);
+            g += q.gw * ((colour(j) - colour(i)) * q.vol);
+            m -= q.gw * q.dx.transpose() * q.vol; // dx = r_i − r_j
+        }
+        let Some(grad) = m.try_inverse().map(|mi| mi * g) else { continue };
+        let w = grad.norm() * world.side[i].vol;
+        if w > 0.0 && w.is_finite() {
+            sum_theta += w * grad[1].atan2(-grad[0]).to_degrees(); // atan2(−m_y, m_x), m = −∇c
+            length += w;
         }
     }
+    out.tilt_deg = if length > 0.0 { sum_theta / length } else { f64::NAN };
     // cells: sort the particles' (cell, flag) keys and count runs
     let mut keys: Vec<(i64, i64, bool)> = (0..pt.len())
         .filter(|&i| body(i))
