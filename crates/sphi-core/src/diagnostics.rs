@@ -406,7 +406,8 @@ pub struct Mixing {
 }
 
 /// The mixing diagnostics of the fluid particles flagged ±1 (others are ignored), with
-/// mixing cells of side `cell`.
+/// mixing cells of side `cell`, at the state of the last [`World::evaluate`] (its neighbour
+/// lists; before the first, only the measure).
 ///
 /// The tilt is measured from the colour field c (1 on the +1 body, 0 on the −1 body): at
 /// each interface particle i the gradient of c, corrected so that it is exact for linear
@@ -427,7 +428,10 @@ pub fn mixing(world: &World<2>, cell: f64) -> Mixing {
     let pt = &world.particles;
     let body = |i: usize| pt.kind[i].is_fluid() && (pt.flag[i] == 1 || pt.flag[i] == -1);
     let mut out = Mixing { interface: vec![0; pt.len()], ..Default::default() };
-    for i in 0..pt.len() {
+    // the interface and the tilt read the neighbour lists and the packed state of the last
+    // evaluation: none yet, none of them
+    let evaluated = world.side.len() == pt.len();
+    for i in (0..pt.len()).filter(|_| evaluated) {
         if body(i) && world.neighbours.of(i).iter().any(|&j| body(j as usize) && pt.flag[j as usize] != pt.flag[i]) {
             out.interface[i] = 1;
             out.interface_particles += 1;

@@ -85,3 +85,18 @@ fn the_mixing_measure_is_zero_for_separate_bodies_and_one_for_a_fine_mix() {
     let flagged = (0..fine.particles.len()).filter(|&i| fine.particles.flag[i] != 0 && fine.particles.kind[i] == Kind::Fluid).count();
     assert_eq!(m.interface_particles, flagged);
 }
+
+#[test]
+fn before_the_first_evaluation_there_is_only_the_measure() {
+    // no neighbour lists yet: no interface, no tilt (and no panic); the cells need none
+    let case = Case::from_toml_str(include_str!("../../../cases/wetbed_d070.toml"), &[]).unwrap();
+    let mut w = build(&case).unwrap();
+    for i in 0..w.particles.len() {
+        let x = w.particles.pos[i][0];
+        if w.particles.kind[i] == Kind::Fluid && x > 0.39 {
+            w.particles.flag[i] = if x < 1.21 { 1 } else { -1 };
+        }
+    }
+    let m = mixing(&w, 0.016);
+    assert!(m.tilt_deg.is_nan() && m.interface_particles == 0 && m.measure > 0.0);
+}
