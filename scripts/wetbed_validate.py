@@ -14,6 +14,7 @@ and tilt against time for the four depths on one figure. Needs matplotlib, h5py 
 """
 
 import argparse
+import functools
 import json
 import subprocess
 import sys
@@ -74,8 +75,10 @@ def interface_tilt(g, h, kernel="wendland-c2"):
     return num / den if den > 0.0 else float("nan")
 
 
+@functools.lru_cache(maxsize=None)
 def snapshot_tilts(d):
-    """(times, tilts) of a run's snapshots, from interface_tilt."""
+    """(times, tilts) of a run's snapshots, from interface_tilt (once per run: the table and
+    the plot both need them)."""
     import h5py
 
     s = json.loads((d / "summary.json").read_text())
