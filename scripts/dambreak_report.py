@@ -6,6 +6,9 @@ Needs the probes of cases/dambreak.toml (P on the right wall, P0 at its foot, fr
 output.reference_length = H. Standard library only. For each run:
 * front speed before impact: least-squares slope of the front position over
   t√(g/H) ∈ [1.2, 2.0], in units of √(gH) (thesis: 1.95);
+* front speed just before impact (the thesis's U_max, read off Fig 8.9a "just before
+  impact"): the slope over the last 0.25 t√(g/H) before the front reaches the wall (the
+  front accelerates all the way, so this is also its largest speed);
 * impact: the first t√(g/H) at which P > 0.1 ρ0 g H (acceptance 2.3–2.6), and when the
   front reaches the wall;
 * the second pressure peak: the largest P over t√(g/H) ∈ [4.5, 7.5] and its time
@@ -43,7 +46,10 @@ def report(run: Path) -> dict:
     win = [(r["tstar"], r["front_star"]) for r in p if 1.2 <= r["tstar"] <= 2.0 and math.isfinite(r["front_star"])]
     speed = slope([t for t, _ in win], [x for _, x in win]) if len(win) > 2 else float("nan")
     impact = next((r["tstar"] for r in p if r["P_star"] > 0.1), float("nan"))
-    reach = next((r["tstar"] for r in p if r["front"] >= wall_x - 0.011), float("nan"))
+    # "at the wall": within 1.1 spacings of it (the front particle cannot get closer)
+    reach = next((r["tstar"] for r in p if r["front"] >= wall_x - 1.1 * s["dx"]), float("nan"))
+    last = [(r["tstar"], r["front_star"]) for r in p if reach - 0.25 <= r["tstar"] < reach and math.isfinite(r["front_star"])]
+    speed_impact = slope([t for t, _ in last], [x for _, x in last]) if len(last) > 2 else float("nan")
     late = [(r["P_star"], r["tstar"]) for r in p if 4.5 <= r["tstar"] <= 7.5]
     peak2, t2 = max(late) if late else (float("nan"), float("nan"))
     first = [(r["P_star"], r["tstar"]) for r in p if r["tstar"] < 4.5]
@@ -61,6 +67,7 @@ def report(run: Path) -> dict:
         "threads": s["threads"],
         "tstar_end": p[-1]["tstar"],
         "front_speed": speed,
+        "front_speed_impact": speed_impact,
         "impact_tstar": impact,
         "front_at_wall_tstar": reach,
         "first_peak": (peak1, t1),
@@ -77,6 +84,7 @@ def main(argv):
         print(f"### {r['run']}: order {r['order']}, {r['particles']} particles, status {r['status']}, "
               f"{r['steps']} steps in {r['wall_time_s']:.0f} s on {r['threads']} threads (to t√(g/H) = {r['tstar_end']:.2f})")
         print(f"- front speed over t√(g/H) 1.2–2.0: {r['front_speed']:.3f} √(gH) (thesis 1.95; within 5%: {ok(abs(r['front_speed'] / 1.95 - 1) < 0.05)})")
+        print(f"- front speed over the 0.25 t√(g/H) before the wall: {r['front_speed_impact']:.3f} √(gH) (within 5% of 1.95: {ok(abs(r['front_speed_impact'] / 1.95 - 1) < 0.05)})")
         print(f"- impact (P > 0.1 ρ0gH) at t√(g/H) = {r['impact_tstar']:.3f} (2.3–2.6: {ok(2.3 <= r['impact_tstar'] <= 2.6)}); front at the wall at {r['front_at_wall_tstar']:.3f}")
         print(f"- first peak P/ρ0gH = {r['first_peak'][0]:.3f} at {r['first_peak'][1]:.3f}")
         print(f"- second peak P/ρ0gH = {r['second_peak'][0]:.3f} at t√(g/H) = {r['second_peak'][1]:.3f} (5.5–6.5: {ok(5.5 <= r['second_peak'][1] <= 6.5)})")

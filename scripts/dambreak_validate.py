@@ -129,13 +129,15 @@ def main():
             results.append((m, d))
     f = lambda v, fmt="{:.3f}": "—" if v is None or (isinstance(v, float) and math.isnan(v)) else fmt.format(v)
     print()
-    print("| method | fluid + boundary particles | ended | to t√(g/H) | front speed /√(gH) | front at wall | impact (P > 0.1) | 2nd peak P/ρ0gH at | P0 max /ρ0gH | lost | wall time |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| method | fluid + boundary particles | ended | to t√(g/H) | front speed /√(gH), t√(g/H) 1.2–2.0 | just before the wall (U_max) | front at wall | impact (P > 0.1) | 2nd peak P/ρ0gH at | P0 max /ρ0gH | lost | wall time |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for m, r in rows:
         status = r["status"] if len(r["status"]) < 20 else r["status"].split(":")[0] + ": " + r["status"].split(":")[1].split(" at ")[0].split(",")[0].strip()[:60]
         if r["tstar_end"] < 2.2:
             r["front_speed"] = float("nan")  # not measured: the run ended before the window
-        print(f"| {m} | {r['fluid']} + {r['boundary']} | {status} | {f(r['tstar_end'], '{:.2f}')} | {f(r['front_speed'])} | {f(r['front_at_wall_tstar'])} | "
+        if math.isnan(r["front_at_wall_tstar"]):
+            r["front_speed_impact"] = float("nan")
+        print(f"| {m} | {r['fluid']} + {r['boundary']} | {status} | {f(r['tstar_end'], '{:.2f}')} | {f(r['front_speed'])} | {f(r['front_speed_impact'])} | {f(r['front_at_wall_tstar'])} | "
               f"{f(r['impact_tstar'])} | {f(r['second_peak'][0])} at {f(r['second_peak'][1])} | {f(r['p0_max'])} | {r['lost']} | "
               f"{r['wall_time_s']:.0f} s ({r['threads']} threads) |")
     try:
