@@ -135,8 +135,6 @@ def main():
         status = r["status"] if len(r["status"]) < 20 else r["status"].split(":")[0] + ": " + r["status"].split(":")[1].split(" at ")[0].split(",")[0].strip()[:60]
         if r["tstar_end"] < 2.2:
             r["front_speed"] = float("nan")  # not measured: the run ended before the window
-        if math.isnan(r["front_at_wall_tstar"]):
-            r["front_speed_impact"] = float("nan")
         print(f"| {m} | {r['fluid']} + {r['boundary']} | {status} | {f(r['tstar_end'], '{:.2f}')} | {f(r['front_speed'])} | {f(r['front_speed_impact'])} | {f(r['front_at_wall_tstar'])} | "
               f"{f(r['impact_tstar'])} | {f(r['second_peak'][0])} at {f(r['second_peak'][1])} | {f(r['p0_max'])} | {r['lost']} | "
               f"{r['wall_time_s']:.0f} s ({r['threads']} threads) |")
