@@ -114,6 +114,12 @@ pub fn summary(case: &Case, dir: &Path, measured: bool) -> Option<serde_json::Va
         "iribarren": xi0,
         "breaker": xi0.map(breaker_class),
         "linear_energy_flux_W_per_m": d.energy_flux,
+        // profile = "stream-function": the steady nonlinear wave the paddle makes
+        "stream_function": d.nonlinear.map(|n| serde_json::json!({
+            "wavelength_m": n.wavelength,
+            "celerity_m_per_s": n.celerity,
+            "linear_stroke_8_4_m": n.linear_stroke,
+        })),
         "gauges": gauges,
         "paddle_power": power,
     }))

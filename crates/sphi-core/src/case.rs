@@ -266,6 +266,9 @@ pub enum PistonProfile {
     Cosine,
     /// x = S/2 sin ωt (8.3)
     Sine,
+    /// the paddle moves with the depth-averaged velocity of the steady nonlinear wave of
+    /// height H (Fourier approximation, `stream_function`): for steep shallow-water waves
+    StreamFunction,
 }
 
 /// The prescribed motion of a [[wall]]: one mechanism for pistons and gates.
@@ -285,7 +288,7 @@ pub struct WallMotion {
     /// piston: still-water depth at the paddle h0 (m); default `flume.depth`
     #[serde(default)]
     pub depth: Option<f64>,
-    /// piston: `cosine` (8.6) or `sine` (8.3)
+    /// piston: `cosine` (8.6), `sine` (8.3) or `stream-function` (a nonlinear wave's motion)
     #[serde(default)]
     pub profile: PistonProfile,
     /// piston: direction of the stroke
@@ -879,10 +882,21 @@ impl Case {
                             (None, Some(st)) => positive(&format!("{key}.stroke"), st)?,
                             _ => return Err(invalid(format!("{key}.height"), "give the target wave height or the stroke, one of them")),
                         }
-                        match (m.depth, &self.flume) {
-                            (Some(h), _) => positive(&format!("{key}.depth"), h)?,
-                            (None, Some(_)) => {}
+                        let depth = match (m.depth, &self.flume) {
+                            (Some(h), _) => {
+                                positive(&format!("{key}.depth"), h)?;
+                                h
+                            }
+                            (None, Some(f)) => f.depth,
                             (None, None) => return Err(invalid(format!("{key}.depth"), "needed (the still-water depth at the paddle), unless a [flume] gives it")),
+                        };
+                        if m.profile == PistonProfile::StreamFunction {
+                            let h = m.height.ok_or_else(|| invalid(format!("{key}.stroke"), "profile = \"stream-function\" designs the stroke from the target `height`; give `height`"))?;
+                            let g = self.physics.gravity[0].hypot(self.physics.gravity[1]);
+                            // (a bad gravity is reported below, under its own key)
+                            if g.is_finite() && g > 0.0 {
+                                crate::stream_function::StreamWave::solve(t, depth, h, g, crate::wavemaker::STREAM_MODES).map_err(|e| invalid(format!("{key}.height"), e.to_string()))?;
+                            }
                         }
                         finite(&format!("{key}.direction"), m.direction[0])?;
                         finite(&format!("{key}.direction"), m.direction[1])?;
@@ -1078,18 +1092,34 @@ impl Case {
         Ok(())
     }
 
-    /// The sound speed c (given, or u_ref/mach by (2.40)).
     /// The piston's wave design (T, L, S, H/S, …) and, with a flume, its Iribarren number:
     /// `(wall index, design, ξ0)` for the first piston.
     pub fn wave_design(&self) -> Option<(usize, crate::wavemaker::WaveDesign, Option<f64>)> {
-        let g = self.physics.gravity[0].hypot(self.physics.gravity[1]);
         self.wall.iter().enumerate().find_map(|(k, w)| {
-            let m = w.motion.as_ref().filter(|m| m.kind == MotionKind::Piston)?;
-            let depth = m.depth.or(self.flume.as_ref().map(|f| f.depth))?;
-            let d = crate::wavemaker::WaveDesign::new(m.period?, depth, m.height, m.stroke, g, self.physics.rho0);
+            let (d, _) = self.piston(w.motion.as_ref()?)?;
             let xi = self.flume.as_ref().map(|f| d.iribarren(f.slope));
             Some((k, d, xi))
         })
+    }
+
+    /// The design of a piston motion, and with `profile = "stream-function"` the paddle
+    /// that makes the nonlinear wave (its stroke is then the design's). None for other
+    /// motions, or (after validation, never) for a wave that cannot be computed.
+    pub fn piston(&self, m: &WallMotion) -> Option<(crate::wavemaker::WaveDesign, Option<crate::stream_function::StreamPaddle>)> {
+        if m.kind != MotionKind::Piston {
+            return None;
+        }
+        let g = self.physics.gravity[0].hypot(self.physics.gravity[1]);
+        let depth = m.depth.or(self.flume.as_ref().map(|f| f.depth))?;
+        let d = crate::wavemaker::WaveDesign::new(m.period?, depth, m.height, m.stroke, g, self.physics.rho0);
+        match m.profile {
+            PistonProfile::StreamFunction => {
+                let wave = crate::stream_function::StreamWave::solve(d.period, depth, m.height?, g, crate::wavemaker::STREAM_MODES).ok()?;
+                let paddle = wave.paddle();
+                Some((d.with_paddle(&paddle), Some(paddle)))
+            }
+            _ => Some((d, None)),
+        }
     }
 
     /// The walls and fluid blocks the case describes, with the flume's bed and water

@@ -4,7 +4,7 @@
 //!   exact derivatives in `jet` and `laurent`;
 //! * the solver: `case` → `setup` → [`world::World`], whose time loop runs
 //!   {`neighbours` → `boundary` → `fit` → `dit` → integrate}, with `params`, `particles`,
-//!   `kernel_table`, `motion`, `wavemaker` and `diagnostics`;
+//!   `kernel_table`, `motion`, `wavemaker` (with `stream_function`) and `diagnostics`;
 //! * verification helpers: `lattice`, `stability`.
 #![forbid(unsafe_code)]
 
@@ -29,6 +29,7 @@ pub mod setup;
 pub mod shifting;
 pub mod special;
 pub mod stability;
+pub mod stream_function;
 pub mod spectrum;
 pub mod table;
 pub mod wavemaker;

@@ -12,6 +12,8 @@ pub enum Prescribed<const D: usize> {
     Cosine { stroke: f64, omega: f64, dir: Vector<D> },
     /// x(t) = S/2 sin ωt along `dir` (piston, (8.3))
     Sine { stroke: f64, omega: f64, dir: Vector<D> },
+    /// a piston moving with the depth-averaged velocity of a steady nonlinear wave along `dir`
+    Stream { paddle: crate::stream_function::StreamPaddle, dir: Vector<D> },
 }
 
 impl<const D: usize> Prescribed<D> {
@@ -22,6 +24,7 @@ impl<const D: usize> Prescribed<D> {
             Prescribed::Table { .. } => Vector::<D>::zeros(),
             Prescribed::Cosine { stroke, omega, dir } => dir * (0.5 * stroke * omega * omega * (omega * t).cos()),
             Prescribed::Sine { stroke, omega, dir } => dir * (-0.5 * stroke * omega * omega * (omega * t).sin()),
+            Prescribed::Stream { paddle, dir } => dir * paddle.at(t).2,
         }
     }
 
@@ -54,6 +57,10 @@ impl<const D: usize> Prescribed<D> {
                 let v = 0.5 * stroke * omega * (omega * t).cos();
                 (dir * d, dir * v)
             }
+            Prescribed::Stream { paddle, dir } => {
+                let (d, v, _) = paddle.at(t);
+                (dir * d, dir * v)
+            }
         }
     }
 }
@@ -67,7 +74,8 @@ mod tests {
     fn derivatives_are_consistent() {
         let dir = Vector::<2>::new(1.0, 0.0);
         let table = Prescribed::Table { t: vec![0.0, 1.0, 3.0], x: vec![Vector::<2>::zeros(), Vector::<2>::new(0.0, 0.5), Vector::<2>::new(0.0, 0.6)] };
-        for m in [Prescribed::Cosine { stroke: 0.127, omega: 3.49, dir }, Prescribed::Sine { stroke: 0.2, omega: 2.0, dir }, table] {
+        let stream = Prescribed::Stream { paddle: crate::stream_function::StreamWave::solve(2.7, 0.2, 0.0758, 9.81, 16).unwrap().paddle(), dir };
+        for m in [Prescribed::Cosine { stroke: 0.127, omega: 3.49, dir }, Prescribed::Sine { stroke: 0.2, omega: 2.0, dir }, table, stream] {
             for t in [0.13, 0.5, 1.7, 2.2] {
                 let e = 1e-5;
                 let (xp, vp) = m.at(t + e);

@@ -345,14 +345,13 @@ fn motions(case: &Case, walls: &[crate::case::Wall]) -> Vec<(i32, Prescribed<2>)
                 MotionKind::Table => Prescribed::Table { t: m.t.clone(), x: m.x.iter().map(|x| Vector::<2>::new(x[0], x[1])).collect() },
                 MotionKind::Piston => {
                     // each piston designed from its own keys (the first is what summary.json reports)
-                    let depth = m.depth.or(case.flume.as_ref().map(|f| f.depth)).unwrap_or(0.0);
-                    let g = case.physics.gravity[0].hypot(case.physics.gravity[1]);
-                    let d = crate::wavemaker::WaveDesign::new(m.period.unwrap_or(1.0), depth, m.height, m.stroke, g, case.physics.rho0);
+                    let (d, paddle) = case.piston(m)?;
                     let dir = Vector::<2>::new(m.direction[0], m.direction[1]).normalize();
                     let omega = 2.0 * std::f64::consts::PI / d.period;
-                    match m.profile {
-                        PistonProfile::Cosine => Prescribed::Cosine { stroke: d.stroke, omega, dir },
-                        PistonProfile::Sine => Prescribed::Sine { stroke: d.stroke, omega, dir },
+                    match (m.profile, paddle) {
+                        (_, Some(paddle)) => Prescribed::Stream { paddle, dir },
+                        (PistonProfile::Sine, None) => Prescribed::Sine { stroke: d.stroke, omega, dir },
+                        (_, None) => Prescribed::Cosine { stroke: d.stroke, omega, dir },
                     }
                 }
             };

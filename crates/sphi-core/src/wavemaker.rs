@@ -30,7 +30,24 @@ pub struct WaveDesign {
     pub energy_flux: f64,
     /// deep-water height H0 = H / K_s, K_s the linear shoaling coefficient c_g0/c_g at h0 (m)
     pub deep_height: f64,
+    /// with a stream-function paddle: the nonlinear wave's wavelength and celerity (the
+    /// stroke and H/S above are then that paddle's; L, c_g and E c_g stay linear theory's,
+    /// the reference Table 8.2 uses)
+    pub nonlinear: Option<NonlinearWave>,
 }
+
+/// The steady nonlinear wave a stream-function paddle makes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NonlinearWave {
+    pub wavelength: f64,
+    pub celerity: f64,
+    /// the stroke (8.4) would give for the same H (m)
+    pub linear_stroke: f64,
+}
+
+/// Fourier modes of the stream-function wave: 24 resolve H/h0 = 0.38 in shallow water to
+/// 1e-8 in c (`stream_function` tests).
+pub const STREAM_MODES: usize = 24;
 
 /// Wavelength at depth h for period T, Fenton & McKee (1990) (8.5):
 /// L = L0 [tanh((2π h/L0)^{3/4})]^{2/3}. The thesis prints the exponent 3/4 inside the
@@ -94,6 +111,19 @@ impl WaveDesign {
             group_speed,
             energy_flux: rho * g * height * height / 8.0 * group_speed,
             deep_height: height / ks,
+            nonlinear: None,
+        }
+    }
+
+    /// The design with a stream-function paddle's stroke.
+    pub fn with_paddle(&self, paddle: &crate::stream_function::StreamPaddle) -> WaveDesign {
+        let stroke = paddle.stroke();
+        let w = &paddle.wave;
+        WaveDesign {
+            stroke,
+            h_over_s: self.height / stroke,
+            nonlinear: Some(NonlinearWave { wavelength: w.wavelength(), celerity: w.celerity, linear_stroke: self.stroke }),
+            ..self.clone()
         }
     }
 

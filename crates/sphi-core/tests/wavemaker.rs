@@ -43,6 +43,34 @@ fn the_flume_is_filled_above_the_bed_and_right_of_the_piston() {
     assert_eq!(sphi_core::wavemaker::breaker_class(xi.unwrap()), "plunging");
 }
 
+/// cases/wave_case2.toml's stream-function piston: the world's paddle moves between 0 and
+/// the designed stroke, returns to its start after each period, and, as a cnoidal wave's
+/// flux does, pushes forward for less than half the period (the crest is narrower than the
+/// trough) and faster than it comes back.
+#[test]
+fn a_stream_function_piston_moves_with_its_design() {
+    let case = Case::from_toml_str(include_str!("../../../cases/wave_case2.toml"), &["particles.spacing=0.02".to_string()]).unwrap();
+    let (_, d, _) = case.wave_design().unwrap();
+    let nl = d.nonlinear.expect("a stream-function design");
+    assert!(d.stroke < 0.8 * nl.linear_stroke && nl.wavelength > d.wavelength, "{d:?}");
+    let w = build(&case).unwrap();
+    let m = &w.motions[0].1;
+    let n = 2700;
+    let (mut lo, mut hi, mut forward, mut vmax, mut vmin) = (f64::INFINITY, f64::NEG_INFINITY, 0, 0.0f64, 0.0f64);
+    for i in 0..n {
+        let (x, v) = m.at(d.period * i as f64 / n as f64);
+        lo = lo.min(x[0]);
+        hi = hi.max(x[0]);
+        forward += (v[0] > 0.0) as usize;
+        vmax = vmax.max(v[0]);
+        vmin = vmin.min(v[0]);
+        assert!(x[1].abs() < 1e-15);
+    }
+    assert!(lo > -1e-12 && (hi - d.stroke).abs() < 1e-6, "{lo} {hi} {}", d.stroke);
+    assert!((m.at(3.0 * d.period).0[0] - m.at(0.0).0[0]).abs() < 1e-10);
+    assert!(forward < n * 2 / 5 && vmax > 2.0 * vmin.abs(), "forward {forward}/{n}, {vmax} {vmin}");
+}
+
 #[test]
 fn a_breaker_bump_raises_the_bed_and_displaces_water() {
     let plain = build(&wave_case(&["particles.spacing=0.02"])).unwrap();
