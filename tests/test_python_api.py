@@ -276,3 +276,45 @@ def test_wave_example_from_python(tmp_path):
     # ids are a permutation of the set-up order, whatever the memory order
     assert sorted(snap["id"].tolist()) == list(range(len(snap["id"])))
     assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+def _linear_wavenumber(period, depth, g=9.81):
+    omega, k = 2 * np.pi / period, 2 * np.pi / (period * np.sqrt(g * depth))
+    for _ in range(60):
+        t = np.tanh(k * depth)
+        k -= (g * k * t - omega**2) / (g * t + g * k * depth * (1 - t * t))
+    return k
+
+
+def test_stream_wave_is_linear_when_small_and_its_stroke_is_its_flux():
+    # a small wave: the dispersion relation and a cosine surface whose up-crossing is at the paddle
+    w = sphi.stream_wave(1.8, 0.2, 1e-4)
+    k = _linear_wavenumber(1.8, 0.2)
+    assert w.k == pytest.approx(k, rel=1e-6)
+    x = np.linspace(0.0, w.wavelength, 50)
+    assert np.allclose(w.eta(x, 0.0), 0.5e-4 * np.cos(k * x + np.pi / 2), atol=1e-7)
+    # Table 8.2 case 2: the designed height, zero mean, and a stroke equal to the volume the
+    # crest carries past the paddle per period, S = (2/h0) ∫ η over crest half (mass balance)
+    w = sphi.stream_wave(2.7, 0.2, 0.0758)
+    x = np.linspace(0.0, w.wavelength, 4001)
+    eta = w.eta(x, 0.0)
+    assert eta.max() - eta.min() == pytest.approx(0.0758, rel=1e-3)
+    assert abs(np.trapezoid(eta, x)) < 1e-9
+    above = np.where(eta > 0, eta, 0.0)
+    assert 1.0 / 0.2 * np.trapezoid(above, x) == pytest.approx(w.stroke, rel=1e-4)
+    assert w.stroke < 0.8 * w.linear_stroke and w.wavelength > 1.05 * 2 * np.pi / _linear_wavenumber(2.7, 0.2)
+    with pytest.raises(ValueError, match="breaking limit"):
+        sphi.stream_wave(2.7, 0.2, 0.17)
+    with pytest.raises(ValueError, match="height"):
+        sphi.stream_wave(2.7, 0.2, -1.0)
+
+
+def test_docstring_examples():
+    # the examples in the module's docstrings are what `help(sphi)` shows a user
+    import doctest
+
+    import sphi._waves
+
+    for module in (sphi, sphi._waves):
+        r = doctest.testmod(module)
+        assert r.attempted > 0 and r.failed == 0, f"{module.__name__}: {r}"

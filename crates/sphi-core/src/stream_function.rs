@@ -174,8 +174,9 @@ impl StreamWave {
     }
 
     /// X of the surface's up-crossing of the mean level between trough (X = L/2) and crest:
-    /// where the paddle is furthest back and at rest.
-    fn up_crossing(&self) -> f64 {
+    /// where the paddle is furthest back and at rest, the phase at the paddle at t = 0. Far
+    /// from the paddle the surface at x (from the paddle's start) is η(x − c t + X_up).
+    pub fn up_crossing(&self) -> f64 {
         // η decreases monotonically from crest to trough: bisection on (0, L/2)
         let (mut a, mut b) = (0.0, 0.5 * self.wavelength());
         for _ in 0..200 {

@@ -99,6 +99,32 @@ fn filter_spectrum<'py>(
     Ok(d)
 }
 
+/// The steady nonlinear wave of a stream-function paddle (sphi_core::stream_function).
+#[pyfunction]
+#[pyo3(signature = (period, depth, height, g=9.81, modes=sphi_core::wavemaker::STREAM_MODES))]
+fn stream_wave<'py>(py: Python<'py>, period: f64, depth: f64, height: f64, g: f64, modes: usize) -> PyResult<Bound<'py, PyDict>> {
+    for (name, v) in [("period", period), ("depth", depth), ("height", height), ("g", g)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(err(format!("{name} must be positive and finite, got {v}")));
+        }
+    }
+    if !(4..=64).contains(&modes) {
+        return Err(err(format!("modes must be in 4..=64, got {modes}")));
+    }
+    let w = py.detach(|| sphi_core::stream_function::StreamWave::solve(period, depth, height, g, modes)).map_err(err)?;
+    let d = PyDict::new(py);
+    d.set_item("wavelength", w.wavelength())?;
+    d.set_item("k", w.k)?;
+    d.set_item("celerity", w.celerity)?;
+    d.set_item("frame_speed", w.frame_speed)?;
+    d.set_item("coefficients", w.e.clone().into_pyarray(py))?;
+    d.set_item("x_start", w.up_crossing())?;
+    d.set_item("stroke", w.paddle().stroke())?;
+    let k = 2.0 * std::f64::consts::PI / sphi_core::wavemaker::fenton_mckee_wavelength(period, depth, g);
+    d.set_item("linear_stroke", height / sphi_core::wavemaker::piston_transfer(k, depth))?;
+    Ok(d)
+}
+
 /// A convolution filter w with its deconvolution filters φ_n, evaluated on numpy arrays.
 #[pyclass(name = "Filter", module = "sphi._sphi", frozen)]
 struct PyFilter {
@@ -420,6 +446,7 @@ fn _sphi(m: &Bound<'_, PyModule>) -> PyResult<()> {
         wrap_pyfunction!(case_particles, m)?,
         wrap_pyfunction!(snapshot_index, m)?,
         wrap_pyfunction!(read_snapshot, m)?,
+        wrap_pyfunction!(stream_wave, m)?,
     ] {
         m.add_function(f)?;
     }

@@ -12,19 +12,20 @@ Filters (thesis ch. 3)::
 
     >>> import sphi, numpy as np
     >>> t = sphi.filter_moments(kernel="rational", p=9, order=4)
-    >>> round(float(t["L_exact"][1]), 7)
+    >>> round(float(t["L_exact"][1]), 6)
     -0.034746
     >>> f = sphi.Filter("wendland-c2", dim=2)
-    >>> float(f.w(np.array([0.0]))[0])  # 7/(4π)
-    0.5570423008216338
+    >>> round(float(f.w(np.array([0.0]))[0]), 12)  # 7/(4π)
+    0.557042300822
 """
 
 from ._sphi import KERNELS, Filter, __version__, filter_spectrum
 from ._sphi import filter_moments as _filter_moments
 from ._case import Case, CaseError
 from ._result import Result, load, resume, run
+from ._waves import StreamWave, stream_wave
 
-__all__ = ["Case", "CaseError", "Result", "run", "resume", "load", "Filter", "filter_moments", "filter_spectrum", "KERNELS", "__version__"]
+__all__ = ["Case", "CaseError", "Result", "run", "resume", "load", "Filter", "filter_moments", "filter_spectrum", "KERNELS", "StreamWave", "stream_wave", "__version__"]
 
 def filter_moments(kernel="rational", p=None, order=4, dim=2, deconvolution="exact", cutoff=None):
     """Moments of the exact and approximate deconvolution filters (thesis Fig 3.7).

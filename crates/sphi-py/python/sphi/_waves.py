@@ -1,0 +1,47 @@
+"""Steady nonlinear waves: the wave a ``profile = "stream-function"`` piston makes."""
+
+import numpy as np
+
+from ._sphi import stream_wave as _stream_wave
+
+
+class StreamWave:
+    """A steady periodic wave of period T and height H on still depth h0 (Fourier
+    approximation, docs/THEORY.md "Stream-function wavemaker"), as the stream-function
+    piston makes it.
+
+    Attributes: ``wavelength``, ``k``, ``celerity`` (c, fixed frame, no net mass flux),
+    ``frame_speed`` (Stokes' first-definition celerity), ``stroke`` (the piston's),
+    ``linear_stroke`` ((8.4) with (8.5), for comparison), ``coefficients`` (η above the bed
+    = Σ_j e_j cos(j k X)), ``x_start`` (the phase at the paddle at t = 0).
+
+    >>> import sphi
+    >>> w = sphi.stream_wave(2.7, 0.2, 0.0758)      # Table 8.2 case 2
+    >>> round(w.stroke, 4), round(w.linear_stroke, 4)
+    (0.1715, 0.2264)
+    >>> round(float(w.eta(0.0, 0.0)), 12)            # the paddle starts at the mean level
+    0.0
+    """
+
+    def __init__(self, period, depth, height, g=9.81, modes=24):
+        d = _stream_wave(float(period), float(depth), float(height), float(g), int(modes))
+        self.period, self.depth, self.height, self.g = float(period), float(depth), float(height), float(g)
+        for key, value in d.items():
+            setattr(self, key, value)
+
+    def eta(self, x, t):
+        """Surface elevation above still water at distance x (m) from the paddle's start
+        position and time t (s), once the wave has arrived; numpy broadcasting."""
+        x, t = np.asarray(x, dtype=float), np.asarray(t, dtype=float)
+        phase = self.k * (x - self.celerity * t + self.x_start)
+        j = np.arange(1, len(self.coefficients))
+        return np.sum(self.coefficients[1:] * np.cos(np.multiply.outer(phase, j)), axis=-1)
+
+    def __repr__(self):
+        return f"StreamWave(T={self.period}, h0={self.depth}, H={self.height}: L={self.wavelength:.4f} m, c={self.celerity:.4f} m/s, S={self.stroke:.4f} m)"
+
+
+def stream_wave(period, depth, height, g=9.81, modes=24):
+    """The :class:`StreamWave` of period T (s), still depth h0 (m) and height H (m).
+    Raises ``ValueError`` for bad arguments or a height above the breaking limit."""
+    return StreamWave(period, depth, height, g, modes)
