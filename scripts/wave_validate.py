@@ -11,7 +11,10 @@ and the thesis's 6.37 W (case 1, its (8.7)), the Iribarren number and breaker cl
 the wall time. Plots (for the first case run): free-surface snapshots coloured by specific
 kinetic energy ½|u|² (Figs 8.12, 8.15), TKE and TDR maps (Figs 8.16–8.17), P_ω against
 time (Fig 8.18), P(Ω) and P(Ω_b) against time (Fig 8.20), E(Ω) and E(Ω_b) (Fig 8.21).
-Plots need matplotlib and h5py (the .venv of scripts/test has them).
+A case with a stream-function paddle also gets its flat-bed gauges compared with the steady
+wave the paddle is designed to make (docs/figures/<case>_theory.png).
+Plots need matplotlib and h5py, the comparison the sphi module (the .venv of scripts/test
+has them).
 """
 
 import argparse
@@ -154,6 +157,67 @@ def plots(d, figdir, tag):
         plt.close(fig)
 
 
+def theory(d, case, figdir):
+    """A stream-function case: its gauges on the flat bed against the steady wave the paddle
+    is designed to make (sphi.stream_wave; x from the paddle's start, no fitted phase), over
+    the whole periods after the second. Needs the sphi module (.venv of scripts/test)."""
+    import tomllib
+
+    import numpy as np
+    import sphi
+
+    s = json.loads((d / "summary.json").read_text())
+    w = s["wave"]
+    c = tomllib.loads((d / "case.toml").read_text())
+    toe = c["flume"]["toe"]
+    wave = sphi.stream_wave(w["period_s"], w["depth_m"], w["target_height_m"])
+    p = columns(d / "probes.csv")
+    t = np.asarray(p["time"])
+    period = w["period_s"]
+    n = int((t[-1] + 1e-9) / period)
+    if n < 3:
+        return []
+    sel = (t >= 2 * period) & (t <= n * period)
+    lines, rows = [], []
+    for g in c.get("probe", []):
+        if g.get("kind") != "gauge" or g["x"] >= toe:
+            continue
+        eta = np.asarray(p[g["name"]])[sel] - w["depth_m"]
+        th = wave.eta(g["x"], t[sel])
+        # the time shift that best aligns the record with the theory: a celerity error
+        shifts = np.linspace(-0.25 * period, 0.25 * period, 501)
+        err = [np.sqrt(np.mean((eta - wave.eta(g["x"], t[sel] - dt)) ** 2)) for dt in shifts]
+        k = int(np.argmin(err))
+        rms = np.sqrt(np.mean((eta - th) ** 2))
+        lines.append(
+            f"{case} {g['name']} (x = {g['x']} m): height {np.ptp(eta) / w['target_height_m']:.3f} H; "
+            f"crest {eta.max() / w['target_height_m']:.3f} H (theory {th.max() / w['target_height_m']:.3f}); "
+            f"rms(record − theory) {rms / w['target_height_m']:.3f} H, {err[k] / w['target_height_m']:.3f} H "
+            f"with the record shifted by {shifts[k]:+.3f} s"
+        )
+        rows.append((g, eta, th))
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return lines
+    fig, ax = plt.subplots(len(rows), 1, figsize=(8, 2.2 * len(rows)), sharex=True, squeeze=False)
+    for a, (g, eta, th) in zip(ax[:, 0], rows):
+        a.plot(t[sel], eta, label=f"{g['name']} (x = {g['x']} m), sphi")
+        a.plot(t[sel], th, "--", label="steady stream-function wave (design)")
+        a.set_ylabel("η (m)")
+        a.legend(fontsize=7, loc="upper right")
+    ax[-1, 0].set_xlabel("t (s)")
+    fig.suptitle(f"{case}: gauges against the wave the paddle is designed to make")
+    fig.tight_layout()
+    figdir.mkdir(parents=True, exist_ok=True)
+    fig.savefig(figdir / f"{case}_theory.png", dpi=110)
+    plt.close(fig)
+    return lines
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--cases", default="wave,wave_case1,wave_case2,wave_case3")
@@ -170,6 +234,12 @@ def main():
         if (d / "summary.json").exists():
             results.append((case, d))
     print(table(results))
+    for case, d in results:
+        if json.loads((d / "summary.json").read_text()).get("wave", {}).get("stream_function"):
+            try:
+                print("\n".join(theory(d, case, ROOT / "docs/figures")))
+            except ImportError as e:
+                print(f"(no comparison with the stream-function wave: {e})")
     if results:
         try:
             plots(results[0][1], ROOT / "docs/figures", results[0][0])
