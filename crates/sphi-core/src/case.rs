@@ -1146,6 +1146,7 @@ impl Case {
         self.boundary.r0.unwrap_or(self.boundary.r0_spacings.unwrap_or(0.5) * dx)
     }
 
+    /// The sound speed c (given, or u_ref/mach by (2.40)).
     pub fn sound_speed(&self) -> f64 {
         self.physics.c.unwrap_or_else(|| self.physics.u_ref.unwrap_or(1.0) / self.physics.mach.unwrap_or(1.0))
     }

@@ -120,8 +120,8 @@ fn stream_wave<'py>(py: Python<'py>, period: f64, depth: f64, height: f64, g: f6
     d.set_item("coefficients", w.e.clone().into_pyarray(py))?;
     d.set_item("x_start", w.up_crossing())?;
     d.set_item("stroke", w.paddle().stroke())?;
-    let k = 2.0 * std::f64::consts::PI / sphi_core::wavemaker::fenton_mckee_wavelength(period, depth, g);
-    d.set_item("linear_stroke", height / sphi_core::wavemaker::piston_transfer(k, depth))?;
+    // the stroke of (8.4) with (8.5), as summary.json's linear design gives it
+    d.set_item("linear_stroke", sphi_core::wavemaker::WaveDesign::new(period, depth, Some(height), None, g, 1000.0).stroke)?;
     Ok(d)
 }
 
