@@ -45,7 +45,7 @@ pub struct Checkpoint {
     pub dt: f64,
     pub boundary_work: f64,
     pub paddle_work: f64,
-    pub removed: [u64; 2],
+    pub removed: [u64; 3],
     pub loop_state: LoopState,
     pub written: Written,
     pub version: String,
@@ -97,6 +97,7 @@ pub fn write(dir: &Path, w: &World<2>, ls: &LoopState, written: &Written) -> Res
             ("fluid0", ls.fluid0),
             ("removed_escaped", w.removed[0]),
             ("removed_too_few_neighbours", w.removed[1]),
+            ("removed_density_out", w.removed[2]),
             ("probe_bytes", written.probe_bytes),
             ("energy_bytes", written.energy_bytes),
             ("snapshots", written.snapshots),
@@ -125,6 +126,8 @@ pub fn read(dir: &Path) -> Result<Checkpoint, CliError> {
     let f = unlocked().open(&path).map_err(&e)?;
     let af = |name: &str| -> Result<f64, CliError> { f.attr(name).and_then(|a| a.read_scalar::<f64>()).map_err(&e) };
     let au = |name: &str| -> Result<u64, CliError> { f.attr(name).and_then(|a| a.read_scalar::<u64>()).map_err(&e) };
+    let attrs = f.attr_names().map_err(&e)?;
+    let has = |name: &str| attrs.iter().any(|a| a == name);
     let d1 = |name: &str| -> Result<Vec<f64>, CliError> { f.dataset(name).and_then(|d| d.read_raw::<f64>()).map_err(&e) };
     let di = |name: &str| -> Result<Vec<i32>, CliError> { f.dataset(name).and_then(|d| d.read_raw::<i32>()).map_err(&e) };
     let d2 = |name: &str| -> Result<Vec<Vector<2>>, CliError> {
@@ -172,8 +175,9 @@ pub fn read(dir: &Path) -> Result<Checkpoint, CliError> {
         step: au("step")?,
         dt: af("dt")?,
         boundary_work: af("boundary_work")?,
-        paddle_work: if f.attr_names().map_err(&e)?.iter().any(|a| a == "paddle_work") { af("paddle_work")? } else { 0.0 },
-        removed: [au("removed_escaped")?, au("removed_too_few_neighbours")?],
+        paddle_work: if has("paddle_work") { af("paddle_work")? } else { 0.0 },
+        // checkpoints before the density guard have no counter for it
+        removed: [au("removed_escaped")?, au("removed_too_few_neighbours")?, if has("removed_density_out") { au("removed_density_out")? } else { 0 }],
         loop_state: LoopState {
             next_probe: af("next_probe")?,
             next_snap: af("next_snap")?,

@@ -352,7 +352,7 @@ impl RunOutput {
             "status": status,
             "particles": kinds,
             "fluid_particles_lost": fluid0 as i64 - w.particles.count(Kind::Fluid) as i64,
-            "removed_by_guards": { "escaped": w.removed[0], "too_few_neighbours": w.removed[1] },
+            "removed_by_guards": { "escaped": w.removed[0], "too_few_neighbours": w.removed[1], "density_out": w.removed[2] },
             "steps": w.step,
             "simulated_time": w.time,
             "wall_time_s": wall,

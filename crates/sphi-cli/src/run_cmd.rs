@@ -185,6 +185,7 @@ fn time_loop(case: &Case, out_dir: &Path, progress: bool, stop: &mut dyn FnMut()
                 let why = match r.guard {
                     Guard::Escaped => "left the domain",
                     Guard::TooFewNeighbours => "had too few neighbours",
+                    Guard::DensityOut => "left guards.density_range",
                 };
                 let msg = format!("sphi: removed fluid particle {} that {why} at ({:.4}, {:.4}), step {}, t = {:.6} s", r.particle, r.pos[0], r.pos[1], r.step, r.time);
                 match &bar {

@@ -96,8 +96,9 @@ pub enum GuardAction {
     Stop,
 }
 
-/// Checks made after every step (issue 9): fluid particles outside the domain box, and
-/// fluid particles with fewer than `min_neighbours` neighbours.
+/// Checks made after every step (issue 9): fluid particles outside the domain box, fluid
+/// particles with fewer than `min_neighbours` neighbours, and fluid particles whose density
+/// is outside `density`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Guards<const D: usize> {
     /// the domain box; a fluid particle outside it (on a non-periodic axis) has escaped
@@ -107,12 +108,15 @@ pub struct Guards<const D: usize> {
     /// 0 = no check
     pub min_neighbours: usize,
     pub too_few_neighbours: GuardAction,
+    /// [min, max] density (kg/m³) of a fluid particle
+    pub density: [f64; 2],
+    pub density_out: GuardAction,
     /// the run stops once the guards have removed more than this fraction of the fluid
     pub max_removed: f64,
 }
 
 impl<const D: usize> Guards<D> {
-    /// No box (nothing escapes), no neighbour check.
+    /// No box (nothing escapes), no neighbour or density check.
     pub fn none() -> Self {
         Guards {
             lo: Vector::<D>::repeat(f64::NEG_INFINITY),
@@ -120,6 +124,8 @@ impl<const D: usize> Guards<D> {
             escaped: GuardAction::Remove,
             min_neighbours: 0,
             too_few_neighbours: GuardAction::Stop,
+            density: [0.0, f64::INFINITY],
+            density_out: GuardAction::Stop,
             max_removed: 1.0,
         }
     }

@@ -33,6 +33,8 @@ pub enum SolverError {
     TooManyRemoved { removed: u64, initial: usize, max: f64, step: u64, time: f64 },
     #[error("fluid particle {particle} has {neighbours} neighbours, fewer than guards.min_neighbours = {min} (position {pos:?}) at step {step}, t = {time:.6} s")]
     TooFewNeighbours { particle: usize, neighbours: usize, min: usize, pos: Vec<f64>, step: u64, time: f64 },
+    #[error("fluid particle {particle} has density {rho:.1} kg/m³, outside guards.density_range ({min:.1}–{max:.1} kg/m³) (position {pos:?}) at step {step}, t = {time:.6} s")]
+    DensityOut { particle: usize, rho: f64, min: f64, max: f64, pos: Vec<f64>, step: u64, time: f64 },
 }
 
 /// Why a guard removed a particle.
@@ -42,6 +44,8 @@ pub enum Guard {
     Escaped = 0,
     /// fewer than `guards.min_neighbours` neighbours
     TooFewNeighbours = 1,
+    /// density outside `guards.density_range`
+    DensityOut = 2,
 }
 
 /// A particle removed by a guard: its index before removal, position, step and time.
@@ -167,7 +171,7 @@ pub struct World<const D: usize> {
     /// particles removed by the guards since the caller last drained this
     pub removals: Vec<Removal<D>>,
     /// particles removed by each [`Guard`] over the whole run
-    pub removed: [u64; 2],
+    pub removed: [u64; 3],
     keep: Vec<bool>,
     /// fluid particles at set-up (the guards' reference count)
     fluid0: usize,
@@ -219,7 +223,7 @@ impl<const D: usize> World<D> {
             paddle_work: 0.0,
             scratch: (Vec::new(), Vec::new()),
             removals: Vec::new(),
-            removed: [0; 2],
+            removed: [0; 3],
             keep: Vec::new(),
             shifts: Vec::new(),
             fluid0: 0,
@@ -497,6 +501,7 @@ impl<const D: usize> World<D> {
             return Err(e);
         }
         crate::shifting::shift(self, dt);
+        self.guard_density()?;
         self.guard_escaped()?;
         self.guard_removed()?;
         if self.reorder_every > 0 && self.step % self.reorder_every == 0 {
@@ -527,30 +532,58 @@ impl<const D: usize> World<D> {
         self.evaluate();
     }
 
+    /// One guard: with `Stop`, the error for the first particle (by index) that `hit`s;
+    /// with `Remove`, remove every particle that hits. True if any was removed.
+    fn guard(
+        &mut self,
+        guard: Guard,
+        action: crate::params::GuardAction,
+        hit: impl Fn(&Self, usize) -> bool + Sync,
+        stop: impl FnOnce(&Self, usize) -> SolverError,
+    ) -> Result<bool, SolverError> {
+        let n = self.particles.len();
+        if action == crate::params::GuardAction::Stop {
+            return match (0..n).find(|&i| hit(self, i)) {
+                Some(i) => Err(stop(self, i)),
+                None => Ok(false),
+            };
+        }
+        if !(0..n).into_par_iter().any(|i| hit(self, i)) {
+            return Ok(false);
+        }
+        let mut keep = std::mem::take(&mut self.keep);
+        keep.clear();
+        keep.extend((0..n).map(|i| !hit(self, i)));
+        self.keep = keep;
+        Ok(self.remove_unkept(guard))
+    }
+
     /// Remove (or stop at) fluid particles outside the domain box on its non-periodic axes.
     fn guard_escaped(&mut self) -> Result<(), SolverError> {
         let g = self.params.guards;
-        let p = &self.particles;
-        let outside = |x: &Vector<D>| (0..D).any(|k| self.periodic.period[k].is_none() && (x[k] < g.lo[k] || x[k] > g.hi[k]));
-        let hit = |i: usize| p.kind[i].is_fluid() && outside(&p.pos[i]);
-        if g.escaped == crate::params::GuardAction::Stop {
-            if let Some(i) = (0..p.len()).find(|&i| hit(i)) {
-                return Err(SolverError::Escaped { particle: i, pos: p.pos[i].iter().copied().collect(), step: self.step, time: self.time });
-            }
-            return Ok(());
-        }
-        if !(0..p.len()).into_par_iter().any(hit) {
-            return Ok(());
-        }
-        self.keep.clear();
-        self.keep.extend((0..p.len()).map(|i| !hit(i)));
-        self.remove_unkept(Guard::Escaped);
-        Ok(())
+        let hit = |w: &Self, i: usize| {
+            let x = &w.particles.pos[i];
+            w.particles.kind[i].is_fluid() && (0..D).any(|k| w.periodic.period[k].is_none() && (x[k] < g.lo[k] || x[k] > g.hi[k]))
+        };
+        let stop = |w: &Self, i: usize| SolverError::Escaped { particle: i, pos: w.particles.pos[i].iter().copied().collect(), step: w.step, time: w.time };
+        self.guard(Guard::Escaped, g.escaped, hit, stop).map(|_| ())
+    }
+
+    /// Remove (or stop at) fluid particles whose density is outside `guards.density`.
+    fn guard_density(&mut self) -> Result<(), SolverError> {
+        let g = self.params.guards;
+        let [min, max] = g.density;
+        let hit = |w: &Self, i: usize| w.particles.kind[i].is_fluid() && !(w.particles.rho[i] >= min && w.particles.rho[i] <= max);
+        let stop = |w: &Self, i: usize| {
+            let (rho, pos) = (w.particles.rho[i], w.particles.pos[i].iter().copied().collect());
+            SolverError::DensityOut { particle: i, rho, min, max, pos, step: w.step, time: w.time }
+        };
+        self.guard(Guard::DensityOut, g.density_out, hit, stop).map(|_| ())
     }
 
     /// Stop once the guards have removed more than `guards.max_removed` of the fluid.
     fn guard_removed(&self) -> Result<(), SolverError> {
-        let removed = self.removed[0] + self.removed[1];
+        let removed: u64 = self.removed.iter().sum();
         let max = self.params.guards.max_removed;
         if removed as f64 > max * self.fluid0 as f64 {
             return Err(SolverError::TooManyRemoved { removed, initial: self.fluid0, max, step: self.step, time: self.time });
@@ -564,27 +597,16 @@ impl<const D: usize> World<D> {
         if g.min_neighbours == 0 {
             return Ok(false);
         }
-        let p = &self.particles;
-        let few = |i: usize| p.kind[i].is_fluid() && self.neighbours.of(i).len() < g.min_neighbours;
-        if g.too_few_neighbours == crate::params::GuardAction::Stop {
-            if let Some(i) = (0..p.len()).find(|&i| few(i)) {
-                return Err(SolverError::TooFewNeighbours {
-                    particle: i,
-                    neighbours: self.neighbours.of(i).len(),
-                    min: g.min_neighbours,
-                    pos: p.pos[i].iter().copied().collect(),
-                    step: self.step,
-                    time: self.time,
-                });
-            }
-            return Ok(false);
-        }
-        if !(0..p.len()).into_par_iter().any(few) {
-            return Ok(false);
-        }
-        self.keep.clear();
-        self.keep.extend((0..p.len()).map(|i| !few(i)));
-        Ok(self.remove_unkept(Guard::TooFewNeighbours))
+        let hit = |w: &Self, i: usize| w.particles.kind[i].is_fluid() && w.neighbours.of(i).len() < g.min_neighbours;
+        let stop = |w: &Self, i: usize| SolverError::TooFewNeighbours {
+            particle: i,
+            neighbours: w.neighbours.of(i).len(),
+            min: g.min_neighbours,
+            pos: w.particles.pos[i].iter().copied().collect(),
+            step: w.step,
+            time: w.time,
+        };
+        self.guard(Guard::TooFewNeighbours, g.too_few_neighbours, hit, stop)
     }
 
     /// Record and remove the particles not marked in `self.keep`; true if any.
@@ -607,6 +629,9 @@ impl<const D: usize> World<D> {
 
     fn check_finite(&self) -> Result<(), SolverError> {
         let p = &self.particles;
+        // a finite ρ ≤ 0 is for the density guard to remove, when it removes
+        let g = self.params.guards;
+        let guarded = g.density_out == crate::params::GuardAction::Remove && g.density[0] > 0.0;
         let bad = |i: usize| -> Option<&'static str> {
             if !p.kind[i].is_fluid() {
                 None
@@ -614,7 +639,7 @@ impl<const D: usize> World<D> {
                 Some("position")
             } else if !p.vel[i].iter().all(|x| x.is_finite()) {
                 Some("velocity")
-            } else if !p.rho[i].is_finite() || p.rho[i] <= 0.0 {
+            } else if !p.rho[i].is_finite() || (p.rho[i] <= 0.0 && !guarded) {
                 Some("density")
             } else if !p.p[i].is_finite() {
                 Some("pressure")

@@ -1,9 +1,11 @@
-//! The guards after every step (issue 9, item 3): escaped particles and particles with
-//! too few neighbours are removed and counted or stop the run, naming the particle; a
-//! non-finite field stops the run with the world back at the last good state.
+//! The guards after every step (issue 9, item 3): escaped particles, particles with too
+//! few neighbours and particles whose density leaves `guards.density_range` are removed and
+//! counted or stop the run, naming the particle; a non-finite field stops the run with the
+//! world back at the last good state.
 
 use sphi_core::case::Case;
-use sphi_core::particles::Kind;
+use sphi_core::params::GuardAction;
+use sphi_core::particles::{Kind, Vector};
 use sphi_core::world::{Guard, SolverError, World};
 
 /// A 10 × 10 block falling freely (no walls) in a box whose floor is 2 cm below it.
@@ -50,7 +52,7 @@ fn escaped_particles_are_removed_and_counted() {
         removals.append(&mut w.removals);
     }
     assert!(!removals.is_empty(), "nothing left the box by t = {}", w.time);
-    assert_eq!(w.removed, [removals.len() as u64, 0]);
+    assert_eq!(w.removed, [removals.len() as u64, 0, 0]);
     assert_eq!(fluid(&w), n0 - removals.len());
     for r in &removals {
         assert_eq!(r.guard, Guard::Escaped);
@@ -110,9 +112,67 @@ fn too_few_neighbours_stops_or_removes() {
     w.step().unwrap();
     let removed = w.removals.len();
     assert!(removed >= 4, "the four corners at least: {removed}");
-    assert_eq!(w.removed, [0, removed as u64]);
+    assert_eq!(w.removed, [0, removed as u64, 0]);
     assert_eq!(fluid(&w), 100 - removed);
     assert!(w.removals.iter().all(|r| r.guard == Guard::TooFewNeighbours));
+}
+
+/// The hydrostatic tank 40 steps after its start from ρ = ρ0 (the column is settling: the
+/// density rises towards the bed), without the density guard; `last` is applied before the
+/// 40th step.
+fn tank_steps(last: impl FnOnce(&mut World<2>)) -> (World<2>, Result<f64, SolverError>) {
+    let text = include_str!("../../../cases/hydrostatic.toml");
+    let o = ["guards.max_removed=1.0".to_string(), "guards.density_range=[0.0, inf]".to_string()];
+    let mut w = sphi_core::setup::build(&Case::from_toml_str(text, &o).unwrap()).unwrap();
+    for _ in 0..39 {
+        w.step().unwrap();
+    }
+    last(&mut w);
+    let r = w.step();
+    (w, r)
+}
+
+#[test]
+fn density_guard_removes_exactly_the_particles_outside_its_range() {
+    // without the guard: the densities after the step, and their 80th percentile as the top
+    let (free, r) = tank_steps(|_| {});
+    r.unwrap();
+    let p = &free.particles;
+    let mut fluid_rho: Vec<f64> = (0..p.len()).filter(|&i| p.kind[i].is_fluid()).map(|i| p.rho[i]).collect();
+    fluid_rho.sort_by(f64::total_cmp);
+    let top = fluid_rho[fluid_rho.len() * 4 / 5];
+    assert!(top > 1000.0 * 1.0001 && top < 1000.0 * 1.05, "80th percentile of the density {top}");
+    let above: Vec<_> = (0..p.len()).filter(|&i| p.kind[i].is_fluid() && p.rho[i] > top).map(|i| p.pos[i]).collect();
+    assert!(above.len() > 100 && above.len() < fluid_rho.len() / 4, "{} above the top", above.len());
+    let guard = |action: GuardAction| {
+        move |w: &mut World<2>| {
+            w.params.guards.density = [500.0, top];
+            w.params.guards.density_out = action;
+        }
+    };
+
+    // removing: the same step, then exactly those particles are gone (the guard runs on the
+    // stepped state, before anything else changes it)
+    let (w, r) = tank_steps(guard(GuardAction::Remove));
+    r.unwrap();
+    assert_eq!(w.removed, [0, 0, above.len() as u64]);
+    let mut removed: Vec<_> = w.removals.iter().inspect(|r| assert_eq!(r.guard, Guard::DensityOut)).map(|r| r.pos).collect();
+    let key = |a: &Vector<2>, b: &Vector<2>| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1]));
+    removed.sort_by(key);
+    let mut expected = above.clone();
+    expected.sort_by(key);
+    assert_eq!(removed, expected);
+    assert_eq!(fluid(&w), fluid_rho.len() - above.len());
+    assert!((0..w.particles.len()).all(|i| !w.particles.kind[i].is_fluid() || w.particles.rho[i] <= top));
+
+    // stopping: names a particle whose density is outside the range, and removes none
+    let (w, r) = tank_steps(guard(GuardAction::Stop));
+    let err = r.unwrap_err();
+    let SolverError::DensityOut { particle, rho, max, .. } = &err else { panic!("{err}") };
+    assert_eq!(*max, top);
+    assert!(*rho > top && w.particles.rho[*particle] == *rho);
+    assert_eq!(fluid(&w), fluid_rho.len());
+    assert!(err.to_string().contains("guards.density_range"), "{err}");
 }
 
 #[test]
@@ -138,6 +198,7 @@ fn a_non_finite_field_leaves_the_last_good_state() {
 /// The hydrostatic tank with Δt = 2 ms (its acoustic limit is 0.2 Δx/c ≈ 1.2e-4 s).
 fn falling_dt() -> World<2> {
     let text = include_str!("../../../cases/hydrostatic.toml");
-    let case = Case::from_toml_str(text, &["time.dt=2e-3".into()]).unwrap();
+    // without the density guard, which would remove the first particles to blow up
+    let case = Case::from_toml_str(text, &["time.dt=2e-3".into(), "guards.density_range=[0.0, inf]".into()]).unwrap();
     sphi_core::setup::build(&case).unwrap()
 }
