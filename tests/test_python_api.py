@@ -309,6 +309,36 @@ def test_stream_wave_is_linear_when_small_and_its_stroke_is_its_flux():
         sphi.stream_wave(2.7, 0.2, -1.0)
 
 
+def test_stream_wave_kinematics_are_the_waves():
+    # Table 8.2 case 2: velocity and pressure inside the wave against what defines them
+    w = sphi.stream_wave(2.7, 0.2, 0.0758)
+    x = np.linspace(0.0, w.wavelength, 97)
+    for t in (0.0, 0.77):
+        eta = w.eta(x, t)
+        top = w.depth + eta
+        # kinematic surface condition (the surface moves with the wave): ∂η/∂t = v − u ∂η/∂x,
+        # with ∂η/∂t = −c ∂η/∂x for a permanent wave
+        d = 1e-6
+        slope = (w.eta(x + d, t) - w.eta(x - d, t)) / (2 * d)
+        u, v = w.velocity(x, top, t)
+        assert np.allclose(v, (u - w.celerity) * slope, atol=1e-4 * w.celerity)
+        # atmospheric pressure at the surface, none through the bed, and no net flux
+        assert np.allclose(w.pressure(x, top, t), 0.0, atol=1e-3 * 1000 * 9.81 * w.depth)
+        assert np.allclose(w.velocity(x, 0.0, t)[1], 0.0, atol=1e-12)
+        y = np.linspace(0.0, 1.0, 201)[:, None] * top[None, :]
+        q = np.trapezoid(w.velocity(x[None, :], y, t)[0], y, axis=0)
+        assert abs(np.trapezoid(q, x) / w.wavelength) < 1e-5 * w.celerity * w.depth
+        # the flux through a section is c η for a permanent wave with no net flux
+        assert np.allclose(q, w.celerity * eta, atol=2e-3 * w.celerity * w.height)
+    # the bed pressure under the crest exceeds hydrostatic less than the crest's height
+    # implies (the fluid accelerates downwards there), under the trough more
+    xc = x[np.argmax(w.eta(x, 0.0))]
+    xt = x[np.argmin(w.eta(x, 0.0))]
+    for xx, sign in ((xc, -1), (xt, 1)):
+        hydro = 1000 * 9.81 * (w.depth + w.eta(xx, 0.0))
+        assert sign * (w.pressure(xx, 0.0, 0.0) - hydro) > 0
+
+
 def test_docstring_examples():
     # the examples in the module's docstrings are what `help(sphi)` shows a user
     import doctest

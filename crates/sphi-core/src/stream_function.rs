@@ -38,6 +38,10 @@ pub struct StreamWave {
     /// cosine coefficients of the surface height above the bed: η(X) = Σ_{j=0..N} e_j cos(j k X)
     /// (e_0 = D)
     pub e: Vec<f64>,
+    /// the stream function's coefficients B_1..B_N (m²/s)
+    pub b: Vec<f64>,
+    /// Bernoulli's constant R in the wave's frame (m²/s²)
+    pub bernoulli: f64,
     /// the largest residual of the collocation equations at the solution
     pub residual: f64,
 }
@@ -149,7 +153,8 @@ impl StreamWave {
                 s * if j == 0 || j == n { 1.0 } else { 2.0 } / n as f64
             })
             .collect();
-        Ok(StreamWave { period, depth, height, k, celerity: 2.0 * PI / (k * period), frame_speed: z[2 * n + 1], e, residual })
+        let b = z[n + 1..2 * n + 1].to_vec();
+        Ok(StreamWave { period, depth, height, k, celerity: 2.0 * PI / (k * period), frame_speed: z[2 * n + 1], e, b, bernoulli: z[2 * n + 3], residual })
     }
 
     pub fn wavelength(&self) -> f64 {
@@ -166,6 +171,28 @@ impl StreamWave {
             slope -= ej * jk * s;
         }
         (eta, slope)
+    }
+
+    /// Velocity (u, v) in the fixed flume at X (from a crest) and y above the bed, inside the
+    /// water: the wave-frame velocity (∂ψ/∂y, −∂ψ/∂X) plus the celerity.
+    pub fn velocity(&self, x: f64, y: f64) -> (f64, f64) {
+        let (mut u, mut v) = (-self.frame_speed, 0.0);
+        for (j, bj) in self.b.iter().enumerate() {
+            let jk = (j + 1) as f64 * self.k;
+            let (ch, sh) = ratios(jk * y, jk * self.depth);
+            let (sn, cs) = (jk * x).sin_cos();
+            u += bj * jk * ch * cs;
+            v += bj * jk * sh * sn;
+        }
+        (u + self.celerity, v)
+    }
+
+    /// Pressure over density p/ρ (m²/s², gauge) at X and y: Bernoulli in the wave's frame,
+    /// where the flow is steady, R − g y − ½|u − c|².
+    pub fn pressure_over_density(&self, x: f64, y: f64, g: f64) -> f64 {
+        let (u, v) = self.velocity(x, y);
+        let uf = u - self.celerity;
+        self.bernoulli - g * y - 0.5 * (uf * uf + v * v)
     }
 
     /// F(X) = ∫_0^X (η − D) dX: the wave's volume above the mean level from the crest to X.
@@ -326,6 +353,59 @@ mod tests {
             assert!(((xp - xm) / (2.0 * e) - v).abs() < 1e-7 && ((vp - vm) / (2.0 * e) - a).abs() < 1e-5, "t = {t}");
         }
         assert!(lo > -1e-12 && (hi - p.stroke()).abs() < 1e-6, "{lo} {hi} {}", p.stroke());
+    }
+
+    #[test]
+    fn the_kinematics_satisfy_the_wave_equations() {
+        // Table 8.2 case 2; checked off the collocation nodes, where nothing was imposed
+        let g = 9.81;
+        let w = StreamWave::solve(2.7, 0.2, 0.0758, g, 24).unwrap();
+        let eps = 1e-6;
+        for i in 0..40 {
+            let x = 0.013 + i as f64 * w.wavelength() / 40.0;
+            let top = w.surface(x).0;
+            for f in [0.0, 0.3, 0.7, 1.0] {
+                let y = f * top;
+                let (u, v) = w.velocity(x, y);
+                // incompressible and irrotational (central differences)
+                let (ux, _) = w.velocity(x + eps, y);
+                let (ux0, _) = w.velocity(x - eps, y);
+                let (_, vy) = w.velocity(x, y + eps);
+                let (_, vy0) = w.velocity(x, y - eps);
+                let (uy, _) = w.velocity(x, y + eps);
+                let (uy0, _) = w.velocity(x, y - eps);
+                let (_, vx) = w.velocity(x + eps, y);
+                let (_, vx0) = w.velocity(x - eps, y);
+                let div = (ux - ux0 + vy - vy0) / (2.0 * eps);
+                let curl = (vx - vx0 - uy + uy0) / (2.0 * eps);
+                assert!(div.abs() < 1e-5 && curl.abs() < 1e-5, "x {x}, y {y}: div {div}, curl {curl}");
+                if f == 0.0 {
+                    assert!(v.abs() < 1e-12, "flow through the bed: {v}");
+                }
+                if f == 1.0 {
+                    // the surface is a streamline in the wave's frame, at atmospheric pressure
+                    // (imposed at the nodes; between them to the truncated series' accuracy)
+                    let slope = w.surface(x).1;
+                    let uf = u - w.celerity;
+                    assert!((v - uf * slope).abs() < 1e-4 * w.celerity, "x {x}: v {v} vs (u − c) η' {}", uf * slope);
+                    let p = w.pressure_over_density(x, y, g);
+                    assert!(p.abs() < 1e-4 * g * w.depth, "x {x}: p/ρ at the surface {p}");
+                }
+            }
+        }
+        // no net mass flux through a section: ∫_0^η u dy averaged over a wavelength is 0
+        let (nx, ny) = (64, 200);
+        let mut q = 0.0;
+        for i in 0..nx {
+            let x = i as f64 * w.wavelength() / nx as f64;
+            let top = w.surface(x).0;
+            let col: f64 = (0..ny).map(|j| w.velocity(x, (j as f64 + 0.5) * top / ny as f64).0).sum::<f64>() * top / ny as f64;
+            q += col / nx as f64;
+        }
+        assert!(q.abs() < 1e-6 * w.celerity * w.depth, "mean flux {q}");
+        // the crest's particle speed is below the celerity (the wave does not break)
+        let (uc, _) = w.velocity(0.0, w.surface(0.0).0);
+        assert!(uc > 0.0 && uc < w.celerity, "crest speed {uc}, c {}", w.celerity);
     }
 
     #[test]

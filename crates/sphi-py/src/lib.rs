@@ -118,6 +118,8 @@ fn stream_wave<'py>(py: Python<'py>, period: f64, depth: f64, height: f64, g: f6
     d.set_item("celerity", w.celerity)?;
     d.set_item("frame_speed", w.frame_speed)?;
     d.set_item("coefficients", w.e.clone().into_pyarray(py))?;
+    d.set_item("stream_coefficients", w.b.clone().into_pyarray(py))?;
+    d.set_item("bernoulli", w.bernoulli)?;
     d.set_item("x_start", w.up_crossing())?;
     d.set_item("stroke", w.paddle().stroke())?;
     // the stroke of (8.4) with (8.5), as summary.json's linear design gives it

@@ -13,7 +13,8 @@ class StreamWave:
     Attributes: ``wavelength``, ``k``, ``celerity`` (c, fixed frame, no net mass flux),
     ``frame_speed`` (Stokes' first-definition celerity), ``stroke`` (the piston's),
     ``linear_stroke`` ((8.4) with (8.5), for comparison), ``coefficients`` (η above the bed
-    = Σ_j e_j cos(j k X)), ``x_start`` (the phase at the paddle at t = 0).
+    = Σ_j e_j cos(j k X)), ``stream_coefficients`` (B_j of the stream function),
+    ``bernoulli`` (R), ``x_start`` (the phase at the paddle at t = 0).
 
     >>> import sphi
     >>> w = sphi.stream_wave(2.7, 0.2, 0.0758)      # Table 8.2 case 2
@@ -36,6 +37,41 @@ class StreamWave:
         phase = self.k * (x - self.celerity * t + self.x_start)
         j = np.arange(1, len(self.coefficients))
         return np.sum(self.coefficients[1:] * np.cos(np.multiply.outer(phase, j)), axis=-1)
+
+    def _phase(self, x, t):
+        return self.k * (np.asarray(x, dtype=float) - self.celerity * np.asarray(t, dtype=float) + self.x_start)
+
+    def _frame_velocity(self, phase, y):
+        """(u − c, v) at phase k X and height y above the bed (the wave's frame)."""
+        y = np.asarray(y, dtype=float)
+        u, v = -self.frame_speed + 0.0 * (phase + y), 0.0 * (phase + y)
+        for j, b in enumerate(self.stream_coefficients, start=1):
+            jk = j * self.k
+            # cosh(jk y)/cosh(jk D), sinh(jk y)/cosh(jk D) without overflow in deep water
+            s = np.exp(jk * (y - self.depth)) / (1.0 + np.exp(-2.0 * jk * self.depth))
+            ey = np.exp(-2.0 * jk * y)
+            u = u + b * jk * s * (1.0 + ey) * np.cos(j * phase)
+            v = v + b * jk * s * (1.0 - ey) * np.sin(j * phase)
+        return u, v
+
+    def velocity(self, x, y, t):
+        """Velocity (u, v) (m/s) in the flume at x from the paddle's start, y above the bed
+        (inside the water) and time t; numpy broadcasting."""
+        u, v = self._frame_velocity(self._phase(x, t), y)
+        return u + self.celerity, v
+
+    def pressure(self, x, y, t, rho=1000.0):
+        """Gauge pressure (Pa) at x, y, t inside the water: Bernoulli in the wave's frame,
+        ρ (R − g y − ½|u − c|²).
+
+        >>> import sphi
+        >>> w = sphi.stream_wave(2.7, 0.2, 0.0758)
+        >>> x = 1.234
+        >>> bool(abs(w.pressure(x, w.depth + w.eta(x, 0.0), 0.0)) < 0.1)   # the surface
+        True
+        """
+        u, v = self._frame_velocity(self._phase(x, t), y)
+        return rho * (self.bernoulli - self.g * np.asarray(y, dtype=float) - 0.5 * (u * u + v * v))
 
     def __repr__(self):
         return f"StreamWave(T={self.period}, h0={self.depth}, H={self.height}: L={self.wavelength:.4f} m, c={self.celerity:.4f} m/s, S={self.stroke:.4f} m)"
