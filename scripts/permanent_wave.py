@@ -10,7 +10,8 @@ surface, with its velocity and Bernoulli pressure, over a flat bed, periodic in 
 L (the spacing L/cells, so the box closes). Everything else (kernel, N_n, EOS, c, δ,
 viscosities, wall model, CFL) is the case's. With no paddle and no beach, the only thing that
 can change the wave's height is the numerics: a gauge at x = 0, L/4, L/2, 3L/4 records
-η(t), and the height per period against H is the damping per period. `--set` overrides
+η(t), and the height per period against H is the damping per period; the wave's energy
+(kinetic + potential, energy.csv) should stay constant. `--set` overrides
 case keys of the run (e.g. `--set pressure.delta=0` to measure what δ-SPH costs).
 """
 
@@ -94,6 +95,14 @@ def main():
     profile = wave.eta(np.linspace(0.0, wave.wavelength, 2001), 0.0) / wave.height
     crest, trough = profile.max(), profile.min()
     print(f"design: height 1.000 H, crest {crest:.3f} H, trough {trough:.3f} H")
+    # the wave's energy: kinetic + potential above the initial state's potential (a permanent
+    # wave's potential energy does not change as it travels)
+    e = sphi.load(a.out).energy
+    te, ke, pe = (np.asarray(e[k]) for k in ("time", "kinetic", "potential"))
+    total = ke + pe - pe[0]
+    marks = np.arange(0.0, te[-1] + 1e-9, wave.period / 2)
+    idx = [int(np.argmin(np.abs(te - m))) for m in marks]
+    print("energy / initial (KE + PE − PE0, J/m): " + ", ".join(f"t = {te[i]:.2f} s: {total[i] / total[0]:.3f}" for i in idx) + f"  (initial {total[0]:.3f} J/m)")
     for k, per in enumerate(report(a.out, wave)):
         print(f"G{k} (x = {k}L/4): " + "; ".join(f"period {n + 1}: height {h:.3f} (crest {c:.3f}, trough {tr:.3f})" for n, (h, c, tr) in enumerate(per)))
 

@@ -501,20 +501,37 @@ impl<const D: usize> World<D> {
             return Err(e);
         }
         crate::shifting::shift(self, dt);
-        self.guard_density()?;
-        self.guard_escaped()?;
-        self.guard_removed()?;
+        self.eval_time = self.time;
+        self.consistent_on_error(|w| {
+            w.guard_density()?;
+            w.guard_escaped()?;
+            w.guard_removed()
+        })?;
         if self.reorder_every > 0 && self.step % self.reorder_every == 0 {
             self.reorder();
         }
-        self.eval_time = self.time;
         // rates at the new state: the next step's predictor and the diagnostics use them
         self.evaluate();
-        if self.guard_neighbours()? {
-            self.guard_removed()?;
+        self.consistent_on_error(|w| {
+            if w.guard_neighbours()? {
+                w.guard_removed()?;
+                w.evaluate();
+            }
+            Ok(())
+        })?;
+        Ok(dt)
+    }
+
+    /// Run guards; if one stops the run after another removed particles in this step, the
+    /// neighbour lists and rates still index the removed particles: evaluate again, so that
+    /// the stopped state (which the caller writes out, diagnostics included) is consistent.
+    fn consistent_on_error(&mut self, guards: impl FnOnce(&mut Self) -> Result<(), SolverError>) -> Result<(), SolverError> {
+        let before = self.removed;
+        let r = guards(self);
+        if r.is_err() && self.removed != before {
             self.evaluate();
         }
-        Ok(dt)
+        r
     }
 
     /// Back to the state saved at the start of the step.

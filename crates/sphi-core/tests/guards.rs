@@ -77,6 +77,12 @@ fn losing_more_than_max_removed_stops_the_run() {
     assert_eq!(*initial, 100);
     assert!(*removed > 5 && *removed as usize == 100 - fluid(&w), "{err}");
     assert!(err.to_string().contains("guards.max_removed"), "{err}");
+    // the stopped state is consistent for the output that follows: the neighbour lists and
+    // the diagnostics see the particles that are left (they once indexed removed ones)
+    let n = w.particles.len();
+    assert!((0..n).all(|i| w.neighbours.of(i).iter().all(|&j| (j as usize) < n)));
+    let t = sphi_core::diagnostics::turbulence(&w, None);
+    assert_eq!(t.tke.len(), n);
 }
 
 #[test]
