@@ -524,7 +524,8 @@ pub struct Viscosity {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Boundary {
-    /// damped (6.11), lennard-jones (6.1), monaghan-kajtar (6.2) or none
+    /// damped (6.11), damped-normal ((6.11) along the wall normal), lennard-jones (6.1),
+    /// monaghan-kajtar (6.2) or none
     #[serde(default = "d_force")]
     pub force: crate::params::WallForce,
     /// k^s (N/m)

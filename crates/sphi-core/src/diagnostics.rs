@@ -195,7 +195,7 @@ pub fn turbulence(world: &World<2>, nu_t: Option<&[f64]>) -> Turbulence {
                     continue;
                 }
                 let d = world.periodic.displacement(&pt.pos[j], &pt.pos[l]);
-                let r = d.norm();
+                let r = crate::kernel_table::pair_distance(d.norm(), h);
                 let kv = world.table.eval(r / h);
                 // r·∇φ / r² = φ'(r)/r
                 let rdphi = kv.dphi * inv_hd1 / r;

@@ -5,7 +5,7 @@ use crate::boundary::wall_force;
 use crate::params::PressureModel;
 use crate::particles::{Kind, Vector};
 use crate::world::{Matrix, World};
-use crate::kernel_table::{KernelTable, KernelValues};
+use crate::kernel_table::{pair_distance, KernelTable, KernelValues};
 use crate::neighbours::Periodicity;
 use crate::particles::Particles;
 use rayon::prelude::*;
@@ -46,12 +46,14 @@ pub(crate) struct Side<const D: usize> {
     pub theta: f64,
     pub kind: Kind,
     pub dry: bool,
+    /// wall normal (into the solid) of a boundary particle, zero otherwise
+    pub normal: Vector<D>,
 }
 
 impl<const D: usize> Default for Side<D> {
     fn default() -> Self {
         let z = Vector::<D>::zeros();
-        Side { pos: z, vel: z, vel_s: z, rho: 0.0, rho_s: 0.0, p: 0.0, p_s: 0.0, vol: 0.0, mass: 0.0, p_rho: 0.0, theta: 1.0, kind: Kind::Fluid, dry: false }
+        Side { pos: z, vel: z, vel_s: z, rho: 0.0, rho_s: 0.0, p: 0.0, p_s: 0.0, vol: 0.0, mass: 0.0, p_rho: 0.0, theta: 1.0, kind: Kind::Fluid, dry: false, normal: z }
     }
 }
 
@@ -75,6 +77,7 @@ pub(crate) fn pack<const D: usize>(world: &mut World<D>) {
             theta,
             kind: pt.kind[i],
             dry: pt.dry[i],
+            normal: pt.normal[i],
         };
     });
 }
@@ -84,6 +87,7 @@ pub(crate) struct Ctx<'a, const D: usize> {
     side: &'a [Side<D>],
     per: &'a Periodicity<D>,
     table: &'a KernelTable,
+    h: f64,
     inv_h: f64,
     inv_hd1: f64,
 }
@@ -101,7 +105,7 @@ impl<'a, const D: usize> Ctx<'a, D> {
     /// The same from the world's parts (while another part is borrowed mutably).
     pub(crate) fn new(side: &'a [Side<D>], per: &'a Periodicity<D>, table: &'a KernelTable, prm: &crate::params::Params<D>) -> Self {
         let h = prm.h;
-        Ctx { side, per, table, inv_h: 1.0 / h, inv_hd1: 1.0 / h.powi(D as i32 + 1) }
+        Ctx { side, per, table, h, inv_h: 1.0 / h, inv_hd1: 1.0 / h.powi(D as i32 + 1) }
     }
 
     /// The pair (i, j) with ∇φ_ij = ∇w + θ_ij (∇φ_n − ∇w), θ_ij = min(θ_i, θ_j): the same
@@ -112,10 +116,11 @@ impl<'a, const D: usize> Ctx<'a, D> {
         let (si, sj) = (&self.side[i], &self.side[j]);
         let dx = self.per.displacement(&si.pos, &sj.pos);
         let r = dx.norm();
-        let kv = self.table.eval(r * self.inv_h);
+        let re = pair_distance(r, self.h);
+        let kv = self.table.eval(re * self.inv_h);
         let theta = si.theta.min(sj.theta);
         let d = kv.dw + theta * (kv.dphi - kv.dw);
-        let s = self.inv_hd1 / r;
+        let s = self.inv_hd1 / re;
         let dw_r = kv.dw * s;
         Pair { dx, r, kv, gphi: dx * (d * s), gw: dx * dw_r, dw_r, vol: sj.vol }
     }
@@ -329,7 +334,7 @@ impl<const D: usize> MomentumSums<D> {
     #[inline(always)]
     fn dry_pair(&mut self, ps: &Pass<D>, i: usize, j: usize, q: &Pair<D>) {
         let (si, sj) = (&ps.side[i], &ps.side[j]);
-        let f = wall_force(&ps.prm.wall, &q.dx, q.r, &(si.vel - sj.vel), self.m_i, sj.mass, q.kv.w / ps.w0);
+        let f = wall_force(&ps.prm.wall, &q.dx, q.r, &(si.vel - sj.vel), &sj.normal, self.m_i, sj.mass, q.kv.w / ps.w0);
         self.f_wall += f;
         if sj.kind == Kind::MovingBoundary {
             self.fp += f;
@@ -366,7 +371,7 @@ impl<const D: usize> MomentumSums<D> {
         }
         let mut fw_ij = Vector::<D>::zeros();
         if sj.kind.is_boundary() {
-            fw_ij = wall_force(&prm.wall, &dx, rr, &du, m_i, sj.mass, kv.w / ps.w0);
+            fw_ij = wall_force(&prm.wall, &dx, rr, &du, &sj.normal, m_i, sj.mass, kv.w / ps.w0);
         }
         if moving {
             // the whole force of this moving boundary particle on i: its power F·u_j is

@@ -20,6 +20,22 @@ pub struct KernelValues {
     pub dphi: f64,
 }
 
+/// q at which a pair of particles on one point (r = 0; a pair can collapse, e.g. in the
+/// notch of a wall force) is evaluated: ∇w_ij = r_ij (dw/dr)/r is 0 there and (dw/dr)/r
+/// takes its limit w''(0) (the first table interval's slope) instead of 0/0 = NaN.
+pub const Q_COINCIDENT: f64 = 1e-12;
+
+/// The distance at which to evaluate a pair r apart: r itself, or for r = 0 the
+/// [`Q_COINCIDENT`] one.
+#[inline(always)]
+pub fn pair_distance(r: f64, h: f64) -> f64 {
+    if r > 0.0 {
+        r
+    } else {
+        Q_COINCIDENT * h
+    }
+}
+
 /// Per interval, the one-sided values at its two ends, so that a jump of a derivative at a
 /// node (the knots of the B-splines, the cone of ∇²w at q = 0) is not smeared across the
 /// neighbouring interval.

@@ -48,6 +48,7 @@ pub fn quiet_params<const D: usize>(dx: f64, h: f64, c: f64) -> Params<D> {
             ks: 0.0,
             kd: 0.0,
             r0: 0.0,
+            spacing: 0.0,
             strength: 0.0,
             pressure: WallPressure::None,
             dry_above_surface: false,

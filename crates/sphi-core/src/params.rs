@@ -33,8 +33,12 @@ pub enum Motion {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum WallForce {
-    /// damped spring–dashpot (6.11)
+    /// damped spring–dashpot (6.11), radial from each boundary particle
     Damped,
+    /// (6.11) along the boundary particle's wall normal, windowed along the wall by
+    /// Monaghan's (2005) ½(1 + cos(π t/Δb)): a straight row of boundary particles then
+    /// pushes the same everywhere, with no notches between particles to trap fluid
+    DampedNormal,
     /// Lennard-Jones (6.1) with D = `strength`
     LennardJones,
     /// Monaghan–Kajtar (6.2) with K = `strength`
@@ -61,6 +65,8 @@ pub struct WallParams {
     pub kd: f64,
     /// cut-off r0 (m)
     pub r0: f64,
+    /// boundary particle spacing Δb (m): the width of `DampedNormal`'s window along the wall
+    pub spacing: f64,
     /// D of (6.1) or K of (6.2)
     pub strength: f64,
     pub pressure: WallPressure,

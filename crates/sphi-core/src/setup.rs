@@ -199,6 +199,7 @@ pub fn build_with(case: &Case, init: Option<&InitialFields>) -> Result<World<2>,
             // (6.14): k^d = m_B ν / Δr_B², Δr_B the range r0 of the boundary force
             kd: case.boundary.kd.unwrap_or(mb * ph.nu / (r0 * r0)),
             r0,
+            spacing: dx,
             strength: case.boundary.strength,
             pressure: case.boundary.pressure,
             dry_above_surface: case.boundary.dry_above_surface,
