@@ -43,14 +43,13 @@ fn the_flume_is_filled_above_the_bed_and_right_of_the_piston() {
     assert_eq!(sphi_core::wavemaker::breaker_class(xi.unwrap()), "plunging");
 }
 
-/// cases/wave_case2.toml with its stream-function option: the world's paddle moves between 0 and
+/// cases/wave_case2.toml (a stream-function paddle): the world's paddle moves between 0 and
 /// the designed stroke, returns to its start after each period, and, as a cnoidal wave's
 /// flux does, pushes forward for less than half the period (the crest is narrower than the
 /// trough) and faster than it comes back.
 #[test]
 fn a_stream_function_piston_moves_with_its_design() {
-    let text = include_str!("../../../cases/wave_case2.toml").replace("profile = \"cosine\"", "profile = \"stream-function\"");
-    let case = Case::from_toml_str(&text, &["particles.spacing=0.02".to_string()]).unwrap();
+    let case = Case::from_toml_str(include_str!("../../../cases/wave_case2.toml"), &["particles.spacing=0.02".to_string()]).unwrap();
     let (_, d, _) = case.wave_design().unwrap();
     let nl = d.nonlinear.expect("a stream-function design");
     assert!(d.stroke < 0.8 * nl.linear_stroke && nl.wavelength > d.wavelength, "{d:?}");
