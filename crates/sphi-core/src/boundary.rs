@@ -117,7 +117,7 @@ pub fn wall_force<const D: usize>(wall: &WallParams, dx: &Vector<D>, r: f64, du:
 /// apart has a notch between each two: at a height 0.6 Δx over a bed of spacing Δx with
 /// r0 = Δx it pushes up to 6 m/s² along the wall towards the notch, six times gravity's
 /// pull along a 1:10 beach, so a thin film cannot drain and its particles pile up in
-/// the notches, two to a notch, until they coincide (docs/THEORY.md "Wall force").
+/// the notches, two to a notch, until they coincide (docs/THEORY.md, "Chapter 6 — walls").
 /// The windows of a straight row sum to 1 at every t (½(1 + cos πs) + ½(1 + cos π(s − 1))
 /// = 1), so this force depends on the distance from the wall only.
 #[inline]

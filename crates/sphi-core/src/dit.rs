@@ -46,14 +46,12 @@ pub(crate) struct Side<const D: usize> {
     pub theta: f64,
     pub kind: Kind,
     pub dry: bool,
-    /// wall normal (into the solid) of a boundary particle, zero otherwise
-    pub normal: Vector<D>,
 }
 
 impl<const D: usize> Default for Side<D> {
     fn default() -> Self {
         let z = Vector::<D>::zeros();
-        Side { pos: z, vel: z, vel_s: z, rho: 0.0, rho_s: 0.0, p: 0.0, p_s: 0.0, vol: 0.0, mass: 0.0, p_rho: 0.0, theta: 1.0, kind: Kind::Fluid, dry: false, normal: z }
+        Side { pos: z, vel: z, vel_s: z, rho: 0.0, rho_s: 0.0, p: 0.0, p_s: 0.0, vol: 0.0, mass: 0.0, p_rho: 0.0, theta: 1.0, kind: Kind::Fluid, dry: false }
     }
 }
 
@@ -77,7 +75,6 @@ pub(crate) fn pack<const D: usize>(world: &mut World<D>) {
             theta,
             kind: pt.kind[i],
             dry: pt.dry[i],
-            normal: pt.normal[i],
         };
     });
 }
@@ -334,7 +331,7 @@ impl<const D: usize> MomentumSums<D> {
     #[inline(always)]
     fn dry_pair(&mut self, ps: &Pass<D>, i: usize, j: usize, q: &Pair<D>) {
         let (si, sj) = (&ps.side[i], &ps.side[j]);
-        let f = wall_force(&ps.prm.wall, &q.dx, q.r, &(si.vel - sj.vel), &sj.normal, self.m_i, sj.mass, q.kv.w / ps.w0);
+        let f = wall_force(&ps.prm.wall, &q.dx, q.r, &(si.vel - sj.vel), &ps.pt.normal[j], self.m_i, sj.mass, q.kv.w / ps.w0);
         self.f_wall += f;
         if sj.kind == Kind::MovingBoundary {
             self.fp += f;
@@ -371,7 +368,7 @@ impl<const D: usize> MomentumSums<D> {
         }
         let mut fw_ij = Vector::<D>::zeros();
         if sj.kind.is_boundary() {
-            fw_ij = wall_force(&prm.wall, &dx, rr, &du, &sj.normal, m_i, sj.mass, kv.w / ps.w0);
+            fw_ij = wall_force(&prm.wall, &dx, rr, &du, &ps.pt.normal[j], m_i, sj.mass, kv.w / ps.w0);
         }
         if moving {
             // the whole force of this moving boundary particle on i: its power F·u_j is
