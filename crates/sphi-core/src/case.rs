@@ -549,11 +549,28 @@ pub struct Boundary {
     /// boundary particles above the free surface are left out of the fluid's sums
     #[serde(default)]
     pub dry_above_surface: bool,
+    /// where the boundary particles sit: on the lattice (a sloping wall is a staircase) or
+    /// in rows parallel to each wall
+    #[serde(default)]
+    pub layout: BoundaryLayout,
+}
+
+/// How the boundary particles of the walls are laid out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum BoundaryLayout {
+    /// the fluid's square lattice points on the wall's solid side (a sloping wall becomes a
+    /// staircase)
+    #[default]
+    Lattice,
+    /// rows parallel to the wall at (l + ½) Δx behind it, spaced ≈ Δx along it; corners and
+    /// the walls' ends filled from the lattice (docs/THEORY.md, "Chapter 6 — walls")
+    Rows,
 }
 
 impl Default for Boundary {
     fn default() -> Self {
-        Boundary { force: d_force(), ks: 0.0, kd: None, r0: None, r0_spacings: None, strength: 0.0, pressure: d_wallp(), dry_above_surface: false }
+        Boundary { force: d_force(), ks: 0.0, kd: None, r0: None, r0_spacings: None, strength: 0.0, pressure: d_wallp(), dry_above_surface: false, layout: BoundaryLayout::Lattice }
     }
 }
 

@@ -1,7 +1,7 @@
 //! Case → initial particles and parameters. All particles sit on one lattice anchored at
 //! `domain.min` with spacing Δx, so fluid and boundary particles interleave regularly.
 
-use crate::case::{Case, CaseError, InitialPressure, MotionKind, PistonProfile, Side};
+use crate::case::{BoundaryLayout, Case, CaseError, InitialPressure, MotionKind, PistonProfile, Side};
 use crate::motion::Prescribed;
 use crate::filter::{ConvolutionFilter, DeconvolutionFilter};
 use crate::initial::InitialFields;
@@ -11,7 +11,7 @@ use crate::neighbours::Periodicity;
 use crate::params::{Guards, Params, TimeStep, WallParams};
 use crate::particles::{Kind, Particles, Vector};
 use crate::world::World;
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 /// Default mean neighbour count when neither `sph.neighbours` nor `sph.h` is given:
 /// h = 1.41 Δx, as DualSPHysics' default (coefh = 1 in 2D).
@@ -64,6 +64,58 @@ impl Polyline {
             }
         }
         best
+    }
+
+    /// Points in rows parallel to the wall (`boundary.layout = "rows"`): `layers` rows at
+    /// (l + ½) Δx behind the polyline along its normal, at arc-length positions (k + ½) ds
+    /// along each straight piece, ds = length / round(length/Δx) ≈ Δx; each with its
+    /// segment's normal (into the solid) and ds. A staircase of lattice points under a slope makes the wall force of
+    /// a particle depend on where along the wall it is (docs/THEORY.md, "Chapter 6 — walls").
+    fn rows(&self, layers: usize, dx: f64) -> Vec<(Vector<2>, Vector<2>, f64)> {
+        let segs: Vec<(Vector<2>, Vector<2>, f64)> = self
+            .pts
+            .windows(2)
+            .filter_map(|w| {
+                let ab = w[1] - w[0];
+                let len = ab.norm();
+                (len > 0.0).then(|| (w[0], ab / len, len))
+            })
+            .collect();
+        // straight pieces: split where the wall turns by more than 2° (a flat bed then keeps
+        // the lattice's positions, a smooth bump's short segments stay one piece), a piece
+        // shorter than 2 Δx joining the next
+        let mut pieces: Vec<std::ops::Range<usize>> = Vec::new();
+        let mut first = 0;
+        for s in 1..=segs.len() {
+            let turn = s < segs.len() && segs[s - 1].1.dot(&segs[s].1) < 2f64.to_radians().cos();
+            let len: f64 = segs[first..s].iter().map(|g| g.2).sum();
+            if s == segs.len() || (turn && len >= 2.0 * dx) {
+                pieces.push(first..s);
+                first = s;
+            }
+        }
+        let mut out = Vec::new();
+        for piece in pieces {
+            let segs = &segs[piece];
+            let total: f64 = segs.iter().map(|s| s.2).sum();
+            let m = (total / dx).round().max(1.0) as usize;
+            let ds = total / m as f64;
+            let (mut seg, mut start) = (0, 0.0);
+            for k in 0..m {
+                let sk = (k as f64 + 0.5) * ds;
+                while seg + 1 < segs.len() && sk > start + segs[seg].2 {
+                    start += segs[seg].2;
+                    seg += 1;
+                }
+                let (a, t, _) = segs[seg];
+                let n = Vector::<2>::new(t[1], -t[0]) * self.side;
+                let c = a + t * (sk - start);
+                for l in 0..layers {
+                    out.push((c + n * ((l as f64 + 0.5) * dx), n, ds));
+                }
+            }
+        }
+        out
     }
 
     /// Is x on the solid side, at any distance?
@@ -245,6 +297,11 @@ pub fn build_with(case: &Case, init: Option<&InitialFields>) -> Result<World<2>,
             format!("{dx} m makes about {fluid_estimate:.3e} fluid particles (limit {MAX_PARTICLES})"),
         ));
     }
+    // with boundary particles in rows at Δx/2 behind a wall, a fluid lattice point just in
+    // front of a sloping wall can be 0.5 Δx from the first row (on the lattice never less
+    // than Δx): those within Δx/4 of the wall are left out, which takes the start-up jolt
+    // on the shipped beach from 0.50 to 0.17 m/s (docs/THEORY.md, "Chapter 6 — walls")
+    let rows_gap = if case.boundary.layout == BoundaryLayout::Rows { 0.25 * dx } else { 0.0 };
     let mut p = Particles::<2>::default();
     let g = ph.gravity[1].abs();
     for (b, f) in case_fluid.iter().enumerate() {
@@ -255,7 +312,7 @@ pub fn build_with(case: &Case, init: Option<&InitialFields>) -> Result<World<2>,
         for j in j0..j1 {
             for i in i0..i1 {
                 let x = lattice(i, j);
-                if f.trim && walls.iter().any(|(_, wall, _)| wall.on_solid_side(&x)) {
+                if f.trim && walls.iter().any(|(_, wall, _)| wall.on_solid_side(&x) || (rows_gap > 0.0 && wall.nearest(&x).0 < rows_gap)) {
                     continue;
                 }
                 for (k, wall, thick) in &walls {
@@ -283,6 +340,34 @@ pub fn build_with(case: &Case, init: Option<&InitialFields>) -> Result<World<2>,
     if p.is_empty() {
         return Err(invalid("fluid", "the fluid blocks contain no particle at this spacing".into()));
     }
+    let outside_seam = |x: &Vector<2>| (0..2).any(|a| case.domain.periodic[a] && (x[a] < case.domain.min[a] || x[a] >= case.domain.max[a]));
+    let wall_kind = |k: usize| if case_walls[k].motion.is_some() { (Kind::MovingBoundary, k as i32 + 1) } else { (Kind::FixedBoundary, 0) };
+    // boundary.layout = "rows": the rows parallel to each wall first, then the lattice below
+    // fills what they leave (corners, the walls' ends) with points at least 0.75 Δx from
+    // every row particle; rows of two walls (or of one wall round a corner) that overlap
+    // keep the first particle of any two closer than Δx/2
+    let rows = case.boundary.layout == BoundaryLayout::Rows;
+    let cell = |x: &Vector<2>| (((x[0] - lo[0]) / dx).floor() as i64, ((x[1] - lo[1]) / dx).floor() as i64);
+    let mut grid: HashMap<(i64, i64), Vec<Vector<2>>> = HashMap::new();
+    let near = |grid: &HashMap<(i64, i64), Vec<Vector<2>>>, x: &Vector<2>, r: f64| {
+        let (ci, cj) = cell(x);
+        (ci - 1..=ci + 1).any(|i| (cj - 1..=cj + 1).any(|j| grid.get(&(i, j)).is_some_and(|v| v.iter().any(|y| (y - x).norm() < r))))
+    };
+    if rows {
+        for (k, wall, thick) in &walls {
+            let layers = (thick / dx).round() as usize;
+            for (x, n, ds) in wall.rows(layers, dx) {
+                if outside_seam(&x) || near(&grid, &x, 0.5 * dx) {
+                    continue;
+                }
+                grid.entry(cell(&x)).or_default().push(x);
+                let (kind, flag) = wall_kind(*k);
+                p.push(x, Vector::<2>::zeros(), ph.rho0, 0.0, mb * ds / dx, kind, flag);
+                let last = p.len() - 1;
+                p.normal[last] = n;
+            }
+        }
+    }
     // boundary particles: lattice points on a wall's solid side within its thickness
     let mut taken: HashSet<(i64, i64)> = HashSet::new();
     for (k, wall, thick) in &walls {
@@ -307,13 +392,16 @@ pub fn build_with(case: &Case, init: Option<&InitialFields>) -> Result<World<2>,
                 let x = lattice(i, j);
                 // on a periodic axis the lattice inside the box is all there is: a wall drawn
                 // across the box would otherwise add columns beyond the seam
-                if (0..2).any(|a| case.domain.periodic[a] && (x[a] < case.domain.min[a] || x[a] >= case.domain.max[a])) {
+                if outside_seam(&x) {
                     continue;
                 }
                 if let Some(n) = wall.in_solid(&x, *thick) {
+                    if rows && near(&grid, &x, 0.75 * dx) {
+                        continue;
+                    }
                     if taken.insert((i, j)) {
                         // a moving wall's particles carry its index + 1 as flag: the key of its motion
-                        let (kind, flag) = if case_walls[*k].motion.is_some() { (Kind::MovingBoundary, *k as i32 + 1) } else { (Kind::FixedBoundary, 0) };
+                        let (kind, flag) = wall_kind(*k);
                         p.push(x, Vector::<2>::zeros(), ph.rho0, 0.0, mb, kind, flag);
                         let last = p.len() - 1;
                         p.normal[last] = n;

@@ -157,3 +157,58 @@ end = 1.0
     let t = sphi_core::diagnostics::turbulence(&w, None);
     assert!(t.tke.iter().chain(t.dissipation.iter()).all(|v| v.is_finite()), "turbulence diagnostics not finite");
 }
+
+/// `boundary.layout = "rows"` lays the beach's boundary particles in rows parallel to the
+/// slope at (l + ½) Δx behind it: with "damped-normal" a particle gliding 0.6 Δx from the
+/// first row then feels the same push everywhere (no notches, no staircase risers), whereas
+/// over the lattice's staircase the push switches on and off along the slope.
+#[test]
+fn rows_parallel_to_the_beach_push_the_same_all_along_it() {
+    let mut spread = Vec::new();
+    for layout in ["lattice", "rows"] {
+        let set = [format!("boundary.layout=\"{layout}\""), "boundary.force=\"damped-normal\"".to_string()];
+        let case = Case::from_toml_str(include_str!("../../../cases/wave.toml"), &set).unwrap();
+        let f = case.flume.clone().unwrap();
+        let w = build(&case).unwrap();
+        let p = &w.particles;
+        let dx = case.particles.spacing;
+        let th = f.slope.atan();
+        let (along, up) = (V::new(th.cos(), th.sin()), V::new(-th.sin(), th.cos()));
+        let beach: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i] == Kind::FixedBoundary && p.pos[i][0] > f.toe + 0.2 && p.pos[i][0] < f.end - 0.2).collect();
+        if layout == "rows" {
+            // every beach particle on one of the rows, at a whole number of Δx + ½ behind
+            // the slope line, with the slope's normal; the masses are their cells' ρ0 ds Δx
+            for &i in &beach {
+                let depth = -(p.pos[i] - V::new(p.pos[i][0], f.bed(p.pos[i][0]))).dot(&up);
+                let rows = depth / dx - 0.5;
+                assert!((rows - rows.round()).abs() < 1e-9 && rows > -0.5, "particle {i} at {} Δx behind the slope", depth / dx);
+                assert!((p.normal[i] + up).norm() < 1e-12, "normal {:?}", p.normal[i]);
+                assert!((p.mass[i] / (case.physics.rho0 * dx * dx) - 1.0).abs() < 1e-3);
+            }
+            // and no two boundary particles anywhere closer than Δx/2 (corners, walls' ends)
+            let b: Vec<V> = (0..p.len()).filter(|&i| p.kind[i] != Kind::Fluid).map(|i| p.pos[i]).collect();
+            for (k, x) in b.iter().enumerate() {
+                assert!(b[k + 1..].iter().all(|y| (x - y).norm() >= 0.5 * dx - 1e-12), "two boundary particles closer than Δx/2 at {x:?}");
+            }
+        }
+        let walls: Vec<(V, V)> = (0..p.len()).filter(|&i| p.kind[i] == Kind::FixedBoundary).map(|i| (p.pos[i], p.normal[i])).collect();
+        let prm = WallParams { spacing: dx, ..w.params.wall };
+        let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+        for k in 0..400 {
+            let x0 = f.toe + 0.5 + k as f64 / 400.0 * 20.0 * dx;
+            // 0.1 Δx above the slope line: 0.6 Δx from the first row
+            let x = V::new(x0, f.bed(x0)) + up * (0.1 * dx);
+            let fw = total(&prm, x, V::zeros(), &walls);
+            let normal = fw.dot(&up);
+            assert!(fw.dot(&along).abs() < 1e-9 * prm.ks * dx, "force along the slope {fw:?}");
+            lo = lo.min(normal);
+            hi = hi.max(normal);
+        }
+        // the spring k^s (r0 − 0.6 Δx) of a straight row at 0.6 Δx
+        let want = prm.ks * (prm.r0 - 0.6 * dx);
+        spread.push((lo / want, hi / want));
+    }
+    let (lat, rows) = (spread[0], spread[1]);
+    assert!(rows.0 > 0.99 && rows.1 < 1.01, "rows: the push ranges over {rows:?} of k^s (r0 − y)");
+    assert!(lat.0 < 0.5 && lat.1 > 1.5, "lattice: the push ranged over only {lat:?}");
+}
