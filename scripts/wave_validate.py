@@ -51,10 +51,15 @@ def table(results):
     for case, d in results:
         s = json.loads((d / "summary.json").read_text())
         w = s.get("wave", {})
-        gauges = ", ".join(
-            f"{g['height_over_target']:.3f} ({g['x']})" if g.get("height_over_target") is not None else f"– ({g['x']})"
-            for g in w.get("gauges", {}).values()
-        )
+        def gauge(g):
+            if g.get("height_over_target") is None:
+                return f"– ({g['x']})"
+            each = g.get("each_period_over_target") or []
+            # over more than one period, each period's own height too (growth, reflection)
+            per = "; " + " ".join(f"{h:.3f}" for h in each) if len(each) > 1 else ""
+            return f"{g['height_over_target']:.3f} ({g['x']}{per})"
+
+        gauges = ", ".join(gauge(g) for g in w.get("gauges", {}).values())
         pw = w.get("paddle_power") or {}
         mean = pw.get("mean_after_second_period_W_per_m")
         ratio = pw.get("mean_over_linear_flux")

@@ -28,9 +28,9 @@ fn column<'a>(names: &[String], cols: &'a [Vec<f64>], name: &str) -> Option<&'a 
     names.iter().position(|n| n == name).map(|k| cols[k].as_slice())
 }
 
-/// Mean over the whole periods k ≥ 2 (t in [kT, (k+1)T]) of the height max − min of the
-/// series in each period; also the number of periods used.
-pub fn mean_height(t: &[f64], eta: &[f64], period: f64) -> (Option<f64>, usize) {
+/// The height max − min of the series in each whole period k ≥ 2 (t in [kT, (k+1)T]), in
+/// order: the first two periods are the wavemaker's start-up.
+pub fn period_heights(t: &[f64], eta: &[f64], period: f64) -> Vec<f64> {
     let tend = t.last().copied().unwrap_or(0.0);
     let mut heights = Vec::new();
     let mut k = 2;
@@ -43,6 +43,12 @@ pub fn mean_height(t: &[f64], eta: &[f64], period: f64) -> (Option<f64>, usize) 
         }
         k += 1;
     }
+    heights
+}
+
+/// Mean of [`period_heights`]; also the number of periods used.
+pub fn mean_height(t: &[f64], eta: &[f64], period: f64) -> (Option<f64>, usize) {
+    let heights = period_heights(t, eta, period);
     let n = heights.len();
     ((n > 0).then(|| heights.iter().sum::<f64>() / n as f64), n)
 }
@@ -67,9 +73,12 @@ pub fn summary(case: &Case, dir: &Path, measured: bool) -> Option<serde_json::Va
         for p in case.probe.iter().filter(|p| p.kind == ProbeKind::Gauge) {
             if let Some(eta) = column(&names, &cols, &p.name) {
                 let (h, n) = mean_height(t, eta, d.period);
+                // each period's own height too: a wave still growing along the flume, or the
+                // beach's reflection arriving, shows as a trend (docs/VALIDATION.md, "Waves")
+                let each: Vec<f64> = period_heights(t, eta, d.period).iter().map(|h| h / d.height).collect();
                 gauges.insert(
                     p.name.clone(),
-                    serde_json::json!({ "x": p.x, "height": h, "periods": n, "height_over_target": h.map(|h| h / d.height) }),
+                    serde_json::json!({ "x": p.x, "height": h, "periods": n, "height_over_target": h.map(|h| h / d.height), "each_period_over_target": each }),
                 );
             }
         }
@@ -139,6 +148,17 @@ mod tests {
         let (h, n) = mean_height(&t, &eta, period);
         assert_eq!(n, 3); // [3.6, 5.4], [5.4, 7.2], [7.2, 9.0]
         assert!((h.unwrap() - 0.1).abs() < 2e-4, "{h:?}");
+        // a wave that grows by 10% a period: each period's height follows it, the mean is
+        // their mean (1.21, 1.331, 1.4641 × 0.1 for periods 2, 3, 4)
+        let grow: Vec<f64> = t.iter().zip(&eta).map(|(t, e)| e * 1.1f64.powi((t / period).floor() as i32)).collect();
+        let each = period_heights(&t, &grow, period);
+        assert_eq!(each.len(), 3);
+        for (k, h) in each.iter().enumerate() {
+            let want = 0.1 * 1.1f64.powi(k as i32 + 2);
+            assert!((h - want).abs() < 3e-4 * want / 0.1, "period {}: {h} vs {want}", k + 2);
+        }
+        let (m, _) = mean_height(&t, &grow, period);
+        assert!((m.unwrap() - each.iter().sum::<f64>() / 3.0).abs() < 1e-15);
         let (h, n) = mean_height(&t[..300], &eta[..300], period);
         assert_eq!((h, n), (None, 0));
     }
