@@ -46,11 +46,9 @@ pub fn period_heights(t: &[f64], eta: &[f64], period: f64) -> Vec<f64> {
     heights
 }
 
-/// Mean of [`period_heights`]; also the number of periods used.
-pub fn mean_height(t: &[f64], eta: &[f64], period: f64) -> (Option<f64>, usize) {
-    let heights = period_heights(t, eta, period);
-    let n = heights.len();
-    ((n > 0).then(|| heights.iter().sum::<f64>() / n as f64), n)
+/// Mean of [`period_heights`] (None before the third period ends).
+pub fn mean_height(heights: &[f64]) -> Option<f64> {
+    (!heights.is_empty()).then(|| heights.iter().sum::<f64>() / heights.len() as f64)
 }
 
 /// Linear interpolation of a monotone-time series at time x.
@@ -72,13 +70,14 @@ pub fn summary(case: &Case, dir: &Path, measured: bool) -> Option<serde_json::Va
         let t = column(&names, &cols, "time")?;
         for p in case.probe.iter().filter(|p| p.kind == ProbeKind::Gauge) {
             if let Some(eta) = column(&names, &cols, &p.name) {
-                let (h, n) = mean_height(t, eta, d.period);
+                let heights = period_heights(t, eta, d.period);
+                let h = mean_height(&heights);
                 // each period's own height too: a wave still growing along the flume, or the
                 // beach's reflection arriving, shows as a trend (docs/VALIDATION.md, "Waves")
-                let each: Vec<f64> = period_heights(t, eta, d.period).iter().map(|h| h / d.height).collect();
+                let each: Vec<f64> = heights.iter().map(|h| h / d.height).collect();
                 gauges.insert(
                     p.name.clone(),
-                    serde_json::json!({ "x": p.x, "height": h, "periods": n, "height_over_target": h.map(|h| h / d.height), "each_period_over_target": each }),
+                    serde_json::json!({ "x": p.x, "height": h, "periods": heights.len(), "height_over_target": h.map(|h| h / d.height), "each_period_over_target": each }),
                 );
             }
         }
@@ -145,8 +144,9 @@ mod tests {
         // a wave of height 0.1 that only starts after one period: the first two periods
         // are skipped, so the ramp does not count
         let eta: Vec<f64> = t.iter().map(|t| if *t < period { 0.0 } else { 0.05 * (2.0 * std::f64::consts::PI * t / period).sin() }).collect();
-        let (h, n) = mean_height(&t, &eta, period);
-        assert_eq!(n, 3); // [3.6, 5.4], [5.4, 7.2], [7.2, 9.0]
+        let heights = period_heights(&t, &eta, period);
+        assert_eq!(heights.len(), 3); // [3.6, 5.4], [5.4, 7.2], [7.2, 9.0]
+        let h = mean_height(&heights);
         assert!((h.unwrap() - 0.1).abs() < 2e-4, "{h:?}");
         // a wave that grows by 10% a period: each period's height follows it, the mean is
         // their mean (1.21, 1.331, 1.4641 × 0.1 for periods 2, 3, 4)
@@ -157,9 +157,9 @@ mod tests {
             let want = 0.1 * 1.1f64.powi(k as i32 + 2);
             assert!((h - want).abs() < 3e-4 * want / 0.1, "period {}: {h} vs {want}", k + 2);
         }
-        let (m, _) = mean_height(&t, &grow, period);
+        let m = mean_height(&each);
         assert!((m.unwrap() - each.iter().sum::<f64>() / 3.0).abs() < 1e-15);
-        let (h, n) = mean_height(&t[..300], &eta[..300], period);
-        assert_eq!((h, n), (None, 0));
+        let short = period_heights(&t[..300], &eta[..300], period);
+        assert_eq!((mean_height(&short), short.len()), (None, 0));
     }
 }

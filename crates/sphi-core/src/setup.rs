@@ -1,5 +1,6 @@
 //! Case → initial particles and parameters. All particles sit on one lattice anchored at
-//! `domain.min` with spacing Δx, so fluid and boundary particles interleave regularly.
+//! `domain.min` with spacing Δx, so fluid and boundary particles interleave regularly
+//! (with `boundary.layout = "rows"` the boundary particles sit in rows along each wall).
 
 use crate::case::{BoundaryLayout, Case, CaseError, InitialPressure, MotionKind, PistonProfile, Side};
 use crate::motion::Prescribed;
@@ -69,8 +70,9 @@ impl Polyline {
     /// Points in rows parallel to the wall (`boundary.layout = "rows"`): `layers` rows at
     /// (l + ½) Δx behind the polyline along its normal, at arc-length positions (k + ½) ds
     /// along each straight piece, ds = length / round(length/Δx) ≈ Δx; each with its
-    /// segment's normal (into the solid) and ds. A staircase of lattice points under a slope makes the wall force of
-    /// a particle depend on where along the wall it is (docs/THEORY.md, "Chapter 6 — walls").
+    /// segment's normal (into the solid) and ds. (A staircase of lattice points under a
+    /// slope makes the wall force depend on where along the wall a particle is: docs/THEORY.md,
+    /// "Chapter 6 — walls".)
     fn rows(&self, layers: usize, dx: f64) -> Vec<(Vector<2>, Vector<2>, f64)> {
         let segs: Vec<(Vector<2>, Vector<2>, f64)> = self
             .pts
