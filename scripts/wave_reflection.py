@@ -34,13 +34,14 @@ def harmonic(t, eta, period, n):
 def separate(amplitudes, xs, kn):
     """Incident and reflected complex amplitudes (a_I, a_R) of one harmonic from its
     amplitudes at gauges xs, A(x) = a_I e^{i kn x} + a_R e^{−i kn x}, by least squares; also
-    the largest misfit relative to the mean |A|."""
+    the largest misfit relative to the mean |A| and the condition number of the fit (large
+    when every gauge spacing is near a multiple of half the harmonic's wavelength)."""
     xs = np.asarray(xs, float)
     m = np.stack([np.exp(1j * kn * xs), np.exp(-1j * kn * xs)], axis=1)
     a = np.asarray(amplitudes)
     sol = np.linalg.lstsq(m, a, rcond=None)[0]
     misfit = np.abs(m @ sol - a).max() / np.abs(a).mean()
-    return sol[0], sol[1], misfit
+    return sol[0], sol[1], misfit, np.linalg.cond(m)
 
 
 def incident_height(incident, k, x, period, samples=4000):
@@ -78,12 +79,20 @@ def main(argv=None):
     while (kk + 1) * period <= t[-1] + 1e-9:
         m = (t >= kk * period - 1e-9) & (t < (kk + 1) * period - 1e-9)
         incident = []
+        span = {g: np.ptp(d[g][m]) for g in a.gauges}
+        late = [g for g in a.gauges if span[g] < 0.5 * max(span.values())]
+        if late:
+            # a gauge the wave train has not reached for the whole period: no fit
+            print(f"period [{kk * period:.2f}, {(kk + 1) * period:.2f}] s: skipped, {late} read less than half the others' height (the wave has not reached them yet)")
+            kk += 1
+            continue
         print(f"period [{kk * period:.2f}, {(kk + 1) * period:.2f}] s (amplitudes / H):")
         for n in range(1, a.harmonics + 1):
             amps = [harmonic(t[m], d[g][m], period, n) for g in a.gauges]
-            ai, ar, mis = separate(amps, [x[g] for g in a.gauges], n * k)
+            ai, ar, mis, cond = separate(amps, [x[g] for g in a.gauges], n * k)
             incident.append(ai)
-            print(f"  n = {n}: incident {abs(ai) / height:.3f} (designed {abs(design[n - 1]) / height:.3f}), reflected {abs(ar) / height:.3f}, K_r {abs(ar) / abs(ai):.2f}, misfit {mis:.2f}")
+            warn = f" — ill-conditioned (condition {cond:.0f}): the gauges are about half a wavelength apart" if cond > 10 else ""
+            print(f"  n = {n}: incident {abs(ai) / height:.3f} (designed {abs(design[n - 1]) / height:.3f}), reflected {abs(ar) / height:.3f}, K_r {abs(ar) / abs(ai):.2f}, misfit {mis:.2f}{warn}")
         hi = incident_height(incident, k, x[a.at], period)
         hd = incident_height(design, 0.0, 0.0, period)
         print(f"  incident height at {a.at}: {hi / height:.3f} H (the designed wave's first {a.harmonics} harmonics: {hd / height:.3f} H)")

@@ -29,15 +29,14 @@ def test_known_incident_and_reflected_harmonics_come_back():
     m = (t >= 2 * T - 1e-9) & (t < 3 * T - 1e-9)
     for n in (1, 2):
         amps = [wr.harmonic(t[m], record(x, t)[m], T, n) for x in XS]
-        ai, ar, mis = wr.separate(amps, XS, n * K)
+        ai, ar, mis, cond = wr.separate(amps, XS, n * K)
         assert abs(ai - INC[n - 1]) < 1e-12 and abs(ar - REF[n - 1]) < 1e-12, (n, ai, ar)
-        assert mis < 1e-9
+        assert mis < 1e-9 and cond < 10
     # a gauge pair half a wavelength apart cannot separate (the classic singular spacing),
-    # which is why the script takes three gauges by default
+    # which the condition number reports (the script then warns)
     half = [1.0, 1.0 + np.pi / K]
     amps = [wr.harmonic(t[m], record(x, t)[m], T, 1) for x in half]
-    mat = np.stack([np.exp(1j * K * np.array(half)), np.exp(-1j * K * np.array(half))], axis=1)
-    assert np.linalg.cond(mat) > 1e12
+    assert wr.separate(amps, half, K)[3] > 1e12
 
 
 def test_incident_height_of_a_sine_and_of_two_harmonics():
