@@ -13,6 +13,8 @@ Methods (the `--set` keys each one changes from the case file):
 * sph-i-1    SPH-i n = 1: the pressure equation (5.30) with α, quintic spline, N_n = 19,
              lattice correction, surface fallback, particle shifting
 * sph-i-2    the same with n = 2
+* sph-i-1-cons  sph-i-1 with the energy-conserving divergence (sph.divergence = "defiltered":
+             u_j for ũ_j in (5.21), docs/THEORY.md)
 Plots need matplotlib (the .venv of scripts/test has it).
 """
 
@@ -36,6 +38,7 @@ METHODS = {
     "les": ["viscosity.smagorinsky=0.12", "viscosity.artificial=0.0"],
     "sph-i-1": SPHI_I + ["sph.order=1"],
     "sph-i-2": SPHI_I + ["sph.order=2"],
+    "sph-i-1-cons": SPHI_I + ["sph.order=1", "sph.divergence=defiltered"],
 }
 INSTANTS = [0.425, 1.100, 1.550, 1.625]
 

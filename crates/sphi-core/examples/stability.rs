@@ -2,7 +2,7 @@
 //!   cargo run --release -p sphi-core --example stability [quick]
 //! Periodic 40×40 lattice, random velocities 1e-3 c, linear EOS, (5.20)/(5.21) with φ_n,
 //! predictor–corrector; rate = growth of ln KE per acoustic time Δx/c over the 2nd half.
-use sphi_core::params::Motion;
+use sphi_core::params::{Divergence, Motion};
 use sphi_core::stability::{run, Probe};
 use sphi_core::KernelSpec;
 
@@ -26,6 +26,7 @@ fn show(label: &str, p: &Probe) {
 
 fn main() {
     let quick = std::env::args().any(|a| a == "quick");
+    let only_divergence = std::env::args().any(|a| a == "divergence");
     let steps = if quick { 500 } else { 1500 };
     let base = |kernel: KernelSpec, n: usize, nn: f64| {
         let mut p = Probe::new(kernel, n, nn);
@@ -35,6 +36,18 @@ fn main() {
     println!("| configuration | KE_end/KE_0 | rate (per Δx/c) | outcome | wall |");
     println!("|---|---|---|---|---|");
     let k9 = KernelSpec::Rational { p: 9 };
+    // 0. D(u|φ) with u_j instead of ũ_j (energy-conserving with (5.20)), the thesis's motion
+    for (spec, n, nn) in [(k9.clone(), 1usize, 91.0), (k9.clone(), 2, 91.0), (k9.clone(), 1, 19.0), (k9.clone(), 2, 19.0), (KernelSpec::QuinticSpline, 1, 19.0)] {
+        for motion in [Motion::Defiltered, Motion::Smoothed] {
+            let mut p = base(spec.clone(), n, nn);
+            p.divergence = Divergence::Defiltered;
+            p.motion = motion;
+            show(&format!("{spec:?}, N_n={nn}, n={n}, D with u_j, motion {motion:?}"), &p);
+        }
+    }
+    if only_divergence {
+        return;
+    }
     // 1. order n and neighbour count, the thesis kernel
     for nn in [19.0, 91.0] {
         for n in 0..=3 {

@@ -412,6 +412,10 @@ pub struct Sph {
     /// particle velocity: defiltered (5.32) or smoothed
     #[serde(default = "d_motion")]
     pub motion: crate::params::Motion,
+    /// the neighbour velocity in D(u|φ) (5.21): smoothed (u_i − ũ_j, as printed) or
+    /// defiltered (u_i − u_j: energy-conserving with (5.20))
+    #[serde(default)]
+    pub divergence: crate::params::Divergence,
     /// particles with kernel completeness Σ w dΩ below this use φ_0 = w (0 = never)
     #[serde(default)]
     pub surface_fallback: f64,
@@ -450,6 +454,7 @@ impl Default for Sph {
             neighbour_skin: d_skin(),
             fit: true,
             motion: d_motion(),
+            divergence: Default::default(),
             surface_fallback: 0.0,
             lattice_correction: false,
             shifting: 0.0,

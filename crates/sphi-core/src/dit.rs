@@ -2,7 +2,7 @@
 //! ∇φ_ij = ∇_i φ_h(r_i − r_j), and the SPH-i equations [4]–[6] (5.29)–(5.31).
 
 use crate::boundary::wall_force;
-use crate::params::PressureModel;
+use crate::params::{Divergence, PressureModel};
 use crate::particles::{Kind, Vector};
 use crate::world::{Matrix, World};
 use crate::kernel_table::{pair_distance, KernelTable, KernelValues};
@@ -240,8 +240,9 @@ impl<const D: usize> ContinuitySums<D> {
             let drho_h = ps.hydro * prm.gravity.dot(&dx) * ps.inv_c2;
             self.delta += 2.0 * (sj.rho - rho_i + drho_h) * -dw_r * vol;
         }
-        // (5.21): ũ_j of a wall is the wall's own velocity; ∇u uses the no-slip ghost
-        let u_div = if boundary { sj.vel } else { sj.vel_s };
+        // (5.21): ũ_j of a wall is the wall's own velocity; ∇u uses the no-slip ghost.
+        // `sph.divergence = "defiltered"` takes u_j for ũ_j (energy-conserving with (5.20))
+        let u_div = if boundary || prm.divergence == Divergence::Defiltered { sj.vel } else { sj.vel_s };
         let u_grad = sj.vel_s;
         self.s_div += sj.rho_s * (si.vel - u_div).dot(&gphi) * vol;
         self.s_grad += (si.vel - u_grad) * gphi.transpose() * (sj.rho_s * vol);

@@ -40,6 +40,7 @@ pub fn quiet_params<const D: usize>(dx: f64, h: f64, c: f64) -> Params<D> {
         artificial_walls: true,
         motion: Motion::Defiltered,
         fit: true,
+        divergence: Default::default(),
         surface_fallback: 0.0,
         shifting: 0.0,
         shifting_surface: 0.95,

@@ -29,6 +29,21 @@ pub enum Motion {
     Frozen,
 }
 
+/// The neighbour's velocity in the divergence D(u|φ) (5.21) of the continuity and pressure
+/// equations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Divergence {
+    /// u_i − ũ_j, as (5.21) prints it
+    #[default]
+    Smoothed,
+    /// u_i − u_j: the partner of G(p|φ) (5.20) that conserves energy exactly, pair by pair.
+    /// (5.20) is derived from (5.19) by dropping the term in the fluctuation û = u − ũ
+    /// ("momentum transfer due to turbulent fluctuations"); this drops it from (5.21) too
+    /// (docs/THEORY.md, "Energy and the divergence's neighbour velocity").
+    Defiltered,
+}
+
 /// Repulsive wall force between a fluid and a boundary particle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -179,6 +194,8 @@ pub struct Params<const D: usize> {
     /// apply it to fluid–boundary pairs too (`viscosity.artificial_walls`)
     pub artificial_walls: bool,
     pub motion: Motion,
+    /// the neighbour velocity in D(u|φ) (5.21)
+    pub divergence: Divergence,
     /// run the FIT (false: order 0 without it, ⟨ρ_h⟩ = ρ, ⟨p_h⟩ = p, ũ = u)
     pub fit: bool,
     /// particles whose kernel completeness is below this use φ_0 = w instead of φ_n

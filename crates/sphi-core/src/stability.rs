@@ -4,7 +4,7 @@
 
 use crate::kernel::KernelSpec;
 use crate::lattice::{periodic_box, quiet_params, smoothing_length, table, SplitMix};
-use crate::params::{Motion, PressureModel};
+use crate::params::{Divergence, Motion, PressureModel};
 use crate::particles::Vector;
 
 /// One probe configuration.
@@ -18,6 +18,8 @@ pub struct Probe {
     pub steps: usize,
     pub lattice: usize,
     pub motion: Motion,
+    /// the neighbour velocity in D(u|φ) (5.21)
+    pub divergence: Divergence,
     /// α of the pressure equation's diffusion (0 = off; the equation (5.30) is used when > 0)
     pub alpha: f64,
     /// Monaghan artificial viscosity α_Π
@@ -38,6 +40,7 @@ impl Probe {
             steps: 1500,
             lattice: 40,
             motion: Motion::Defiltered,
+            divergence: Divergence::Smoothed,
             alpha: 0.0,
             artificial_viscosity: 0.0,
             nu: 0.0,
@@ -73,6 +76,7 @@ pub fn run(p: &Probe) -> Result<Outcome, crate::FilterError> {
     let mut prm = quiet_params::<2>(dx, h, c);
     prm.dt.fixed = Some(p.dt_dx * dx / c);
     prm.motion = p.motion;
+    prm.divergence = p.divergence;
     prm.artificial_viscosity = p.artificial_viscosity;
     prm.nu = p.nu;
     if p.alpha > 0.0 {
