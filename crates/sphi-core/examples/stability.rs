@@ -1,5 +1,6 @@
 //! The stability study (docs/THEORY.md, "Stability of the discrete SPH-i operators").
-//!   cargo run --release -p sphi-core --example stability [quick]
+//!   cargo run --release -p sphi-core --example stability [quick] [divergence]
+//! (`divergence`: only the rows with the energy-conserving divergence, section 0)
 //! Periodic 40×40 lattice, random velocities 1e-3 c, linear EOS, (5.20)/(5.21) with φ_n,
 //! predictor–corrector; rate = growth of ln KE per acoustic time Δx/c over the 2nd half.
 use sphi_core::params::{Divergence, Motion};
