@@ -7,15 +7,18 @@ use crate::world::World;
 
 /// Shepard-interpolated de-filtered pressure at x over fluid and boundary particles:
 /// p(x) = Σ_j p_j w_h(x − x_j) dΩ_j / Σ_j w_h(x − x_j) dΩ_j; NaN where no particle is within
-/// reach (the point is dry).
+/// reach (the point is dry). Boundary particles count only when they carry the fluid's
+/// pressure (`boundary.pressure = "extrapolated"`): with "none" their p = 0 is a convention,
+/// not a pressure, and would pull the reading towards zero next to a wall.
 pub fn pressure_at(world: &World<2>, x: &Vector<2>) -> f64 {
     let pt = &world.particles;
     let h = world.params.h;
     let r = world.radius();
+    let walls_carry_pressure = world.params.wall.pressure == crate::params::WallPressure::Extrapolated;
     let (mut num, mut den) = (0.0, 0.0);
     let mut fluid_weight = 0.0;
     for j in 0..pt.len() {
-        if !(pt.kind[j].is_fluid() || pt.kind[j].is_boundary()) {
+        if !(pt.kind[j].is_fluid() || (walls_carry_pressure && pt.kind[j].is_boundary())) {
             continue;
         }
         let d = world.periodic.displacement(x, &pt.pos[j]);
