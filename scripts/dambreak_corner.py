@@ -6,8 +6,8 @@ every 0.5 ms, then compares P0 with the pressure of the fluid particles next to 
 
 Prints, for each P0 peak above 2.67 ρ0gH · 1.2 (the acceptance's upper bound), the largest
 pressure of a fluid particle within 1.3 Δx of the corner and how many are there. Writes
-docs/figures/dambreak_p0_corner.png (P0 against the largest pressure of a fluid particle
-within h of the corner). Needs h5py, numpy and matplotlib (the .venv of scripts/test).
+docs/figures/dambreak_p0_corner.png (P0 against the same particle pressure). Needs
+Python ≥ 3.11 (tomllib), h5py, numpy and matplotlib (the .venv of scripts/test).
 """
 
 import argparse
