@@ -419,6 +419,9 @@ pub struct Sph {
     /// particles with kernel completeness Σ w dΩ below this use φ_0 = w (0 = never)
     #[serde(default)]
     pub surface_fallback: f64,
+    /// the pair weight of that fallback: min(θ_i, θ_j) or θ_i ("particle")
+    #[serde(default)]
+    pub surface_fallback_pair: crate::params::FallbackPair,
     /// divide ∇w and ∇φ_n by their moments on the initial lattice (linear fields exact)
     #[serde(default)]
     pub lattice_correction: bool,
@@ -456,6 +459,7 @@ impl Default for Sph {
             motion: d_motion(),
             divergence: Default::default(),
             surface_fallback: 0.0,
+            surface_fallback_pair: Default::default(),
             lattice_correction: false,
             shifting: 0.0,
             shifting_surface: d_shift_surface(),

@@ -2,7 +2,7 @@
 //! ∇φ_ij = ∇_i φ_h(r_i − r_j), and the SPH-i equations [4]–[6] (5.29)–(5.31).
 
 use crate::boundary::wall_force;
-use crate::params::{Divergence, PressureModel};
+use crate::params::{Divergence, FallbackPair, PressureModel};
 use crate::particles::{Kind, Vector};
 use crate::world::{Matrix, World};
 use crate::kernel_table::{pair_distance, KernelTable, KernelValues};
@@ -87,6 +87,7 @@ pub(crate) struct Ctx<'a, const D: usize> {
     h: f64,
     inv_h: f64,
     inv_hd1: f64,
+    fallback_pair: FallbackPair,
 }
 
 /// Width of the completeness ramp over which a pair's gradient blends from ∇φ_n to ∇w.
@@ -102,12 +103,13 @@ impl<'a, const D: usize> Ctx<'a, D> {
     /// The same from the world's parts (while another part is borrowed mutably).
     pub(crate) fn new(side: &'a [Side<D>], per: &'a Periodicity<D>, table: &'a KernelTable, prm: &crate::params::Params<D>) -> Self {
         let h = prm.h;
-        Ctx { side, per, table, h, inv_h: 1.0 / h, inv_hd1: 1.0 / h.powi(D as i32 + 1) }
+        Ctx { side, per, table, h, inv_h: 1.0 / h, inv_hd1: 1.0 / h.powi(D as i32 + 1), fallback_pair: prm.fallback_pair }
     }
 
-    /// The pair (i, j) with ∇φ_ij = ∇w + θ_ij (∇φ_n − ∇w), θ_ij = min(θ_i, θ_j): the same
-    /// gradient for (i, j) and (j, i), so the pair forces stay equal and opposite where
-    /// particles near the surface fall back to φ_0.
+    /// The pair (i, j) with ∇φ_ij = ∇w + θ_ij (∇φ_n − ∇w): θ_ij = min(θ_i, θ_j) by default,
+    /// the same gradient for (i, j) and (j, i), so the pair forces stay equal and opposite
+    /// where particles near the surface fall back to φ_0; or θ_i, so that a particle with a
+    /// full support (θ = 1) sums ∇φ_n alone ([`FallbackPair`]).
     #[inline(always)]
     pub(crate) fn pair(&self, i: usize, j: usize) -> Pair<D> {
         let (si, sj) = (&self.side[i], &self.side[j]);
@@ -115,7 +117,10 @@ impl<'a, const D: usize> Ctx<'a, D> {
         let r = dx.norm();
         let re = pair_distance(r, self.h);
         let kv = self.table.eval(re * self.inv_h);
-        let theta = si.theta.min(sj.theta);
+        let theta = match self.fallback_pair {
+            FallbackPair::Min => si.theta.min(sj.theta),
+            FallbackPair::Particle => si.theta,
+        };
         let d = kv.dw + theta * (kv.dphi - kv.dw);
         let s = self.inv_hd1 / re;
         let dw_r = kv.dw * s;

@@ -42,6 +42,7 @@ pub fn quiet_params<const D: usize>(dx: f64, h: f64, c: f64) -> Params<D> {
         fit: true,
         divergence: Default::default(),
         surface_fallback: 0.0,
+        fallback_pair: Default::default(),
         shifting: 0.0,
         shifting_surface: 0.95,
         wall: WallParams {

@@ -44,6 +44,24 @@ pub enum Divergence {
     Defiltered,
 }
 
+/// Which weight θ_ij a pair (i, j) takes where the surface fallback blends ∇φ_n into ∇w,
+/// ∇φ_ij = ∇w + θ_ij (∇φ_n − ∇w) (`sph.surface_fallback_pair`; docs/THEORY.md, "The
+/// surface fallback's pair weight").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum FallbackPair {
+    /// min(θ_i, θ_j): ∇φ_ij = −∇φ_ji, so the pair forces stay equal and opposite (momentum
+    /// is conserved), but a particle with a full support next to the blending zone sums a
+    /// mixture of ∇w and ∇φ_n, which is not consistent: on a column at rest it feels up to
+    /// ~g. What runs the dam break with n = 1.
+    #[default]
+    Min,
+    /// θ_i: each particle sums one operator, ∇φ_n alone with a full support, so a column at
+    /// rest stays at rest under the blending zone; the pair forces of two particles with
+    /// different θ are not equal and opposite. What holds the hydrostatic tank with n = 1.
+    Particle,
+}
+
 /// Repulsive wall force between a fluid and a boundary particle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -201,6 +219,8 @@ pub struct Params<const D: usize> {
     /// particles whose kernel completeness is below this use φ_0 = w instead of φ_n
     /// (0 = never): the deconvolution assumes a full support (the surface term of (5.15))
     pub surface_fallback: f64,
+    /// the pair weight of that fallback
+    pub fallback_pair: FallbackPair,
     /// particle shifting coefficient A (0 = off), see [`crate::shifting`]
     pub shifting: f64,
     /// completeness below which shifting is along the free surface only

@@ -246,6 +246,7 @@ pub fn build_with(case: &Case, init: Option<&InitialFields>) -> Result<World<2>,
         fit: s.fit,
         divergence: s.divergence,
         surface_fallback: s.surface_fallback,
+        fallback_pair: s.surface_fallback_pair,
         shifting: s.shifting,
         shifting_surface: s.shifting_surface,
         wall: WallParams {

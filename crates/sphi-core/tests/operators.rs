@@ -286,30 +286,39 @@ fn density_diffusion_leaves_a_column_at_rest_alone() {
     assert!(without > 1e-2, "uncorrected δ-SPH term should be spurious at the surface: {without:e}");
 }
 
-/// With `sph.surface_fallback` the pair gradient blends ∇φ_n into ∇w by the smaller of the
-/// two particles' weights, so ∇φ_ij = −∇φ_ji and the pressure forces of a free blob (no
-/// gravity, no walls, random pressures) still sum to zero.
+/// With `sph.surface_fallback_pair = "min"` (the default) the pair gradient blends ∇φ_n
+/// into ∇w by the smaller of the two particles' weights, so ∇φ_ij = −∇φ_ji and the
+/// pressure forces of a free blob (no gravity, no walls, random pressures) still sum to
+/// zero; with each particle's own weight (`"particle"`) they do not (measured: 2.4% of
+/// Σ|f| on this blob, where most particles are near its surface).
 #[test]
 fn surface_fallback_conserves_momentum() {
-    let h = smoothing_length(19.0, DX);
-    let mut prm = quiet_params(DX, h, 10.0);
-    prm.surface_fallback = 0.9;
-    let mut w = periodic_box(16, 16, DX, prm, table(&KernelSpec::QuinticSpline, 2, 1).unwrap(), [false, false]);
-    let mut rng = sphi_core::lattice::SplitMix(11);
-    for i in 0..w.particles.len() {
-        w.particles.rho[i] = 1000.0 * (1.0 + 0.01 * rng.next_f64());
-        w.particles.pos[i] += Vector::<2>::new(rng.next_f64(), rng.next_f64()) * (0.1 * DX);
-    }
-    w.evaluate();
-    let p = &w.particles;
-    let blended = (0..p.len()).filter(|&i| p.completeness[i] > 0.9 && p.completeness[i] < 0.95).count();
-    assert!(blended > 0, "no particle in the blending ramp: the test does not test it");
-    let (mut total, mut scale) = (Vector::<2>::zeros(), 0.0);
-    for i in 0..p.len() {
-        total += w.rates.acc[i] * p.mass[i];
-        scale += (w.rates.acc[i] * p.mass[i]).norm();
-    }
-    assert!(total.norm() < 1e-12 * scale, "net force {total:?} against Σ|f| = {scale:e}");
+    use sphi_core::params::FallbackPair;
+    let net = |pair: FallbackPair| {
+        let h = smoothing_length(19.0, DX);
+        let mut prm = quiet_params(DX, h, 10.0);
+        prm.surface_fallback = 0.9;
+        prm.fallback_pair = pair;
+        let mut w = periodic_box(16, 16, DX, prm, table(&KernelSpec::QuinticSpline, 2, 1).unwrap(), [false, false]);
+        let mut rng = sphi_core::lattice::SplitMix(11);
+        for i in 0..w.particles.len() {
+            w.particles.rho[i] = 1000.0 * (1.0 + 0.01 * rng.next_f64());
+            w.particles.pos[i] += Vector::<2>::new(rng.next_f64(), rng.next_f64()) * (0.1 * DX);
+        }
+        w.evaluate();
+        let p = &w.particles;
+        let blended = (0..p.len()).filter(|&i| p.completeness[i] > 0.9 && p.completeness[i] < 0.95).count();
+        assert!(blended > 0, "no particle in the blending ramp: the test does not test it");
+        let (mut total, mut scale) = (Vector::<2>::zeros(), 0.0);
+        for i in 0..p.len() {
+            total += w.rates.acc[i] * p.mass[i];
+            scale += (w.rates.acc[i] * p.mass[i]).norm();
+        }
+        total.norm() / scale
+    };
+    let (min, own) = (net(FallbackPair::Min), net(FallbackPair::Particle));
+    assert!(min < 1e-12, "min(θ_i, θ_j): net force {min:e} of Σ|f|");
+    assert!(own > 1e-4, "θ_i: the blending zone's pair forces should not cancel: {own:e} of Σ|f|");
 }
 
 /// `sph.lattice_correction`: with ∇φ_n divided by its lattice moment, G(p|φ_1) of a linear
@@ -396,4 +405,62 @@ fn without_the_fit_the_smoothed_fields_are_the_fields() {
         assert!((w.rates.drho[i] - expect).abs() < 1e-9 * expect.abs(), "dρ/dt {} vs {expect}", w.rates.drho[i]);
         assert_eq!(w.particles.vel_s[i], w.particles.vel[i]);
     }
+}
+
+/// The fallback's pair weight on a column at rest (hydrostatic pressure, n = 1, quintic
+/// spline at N_n = 19 with the lattice correction, fallback 0.9, as the tank runs it). With
+/// min(θ_i, θ_j) the particles with a full support just under the blending zone sum a
+/// mixture of ∇w (towards the surface) and ∇φ_1 (below) and are pushed by nearly g
+/// (8.8 m/s² upwards two spacings under the surface, docs/THEORY.md "The surface fallback's
+/// pair weight"); with θ_i (`"particle"`) they sum ∇φ_1 alone and what is left is the
+/// truncation error of φ_1's wide lobe, of the size standard SPH (n = 0) has on its top row
+/// (measured: n = 0 0.94 m/s² on its top row; n = 1 with θ_i 1.00, with min 9.2 m/s²).
+#[test]
+fn full_support_particles_under_the_fallback_zone_stay_at_rest() {
+    use sphi_core::params::FallbackPair;
+    let text = r#"
+[domain]
+min = [-0.05, -0.05]
+max = [0.45, 0.35]
+[particles]
+spacing = 0.01
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.4, 0.2]
+initial_pressure = "hydrostatic"
+[[wall]]
+points = [[0.0, 0.3], [0.0, 0.0], [0.4, 0.0], [0.4, 0.3]]
+[physics]
+c = 14.0
+[sph]
+kernel = "quintic-spline"
+neighbours = 19
+lattice_correction = true
+surface_fallback = 0.9
+[pressure]
+model = "tait"
+[boundary]
+dry_above_surface = true
+[time]
+end = 1.0
+"#;
+    // the largest |a| of the fluid particles away from the side walls and the bed (whose
+    // wall continuation is a separate approximation), of all or only of those with a full
+    // support (θ = 1: completeness ≥ fallback + ramp)
+    let worst = |order: usize, pair: FallbackPair, full_only: bool| {
+        let case = sphi_core::case::Case::from_toml_str(text, &[format!("sph.order={order}")]).unwrap();
+        let mut w = sphi_core::setup::build(&case).unwrap();
+        w.params.fallback_pair = pair;
+        w.evaluate();
+        let p = &w.particles;
+        (0..p.len())
+            .filter(|&i| p.kind[i].is_fluid() && (!full_only || p.completeness[i] >= 0.95))
+            .filter(|&i| p.pos[i][0] > 0.1 && p.pos[i][0] < 0.3 && p.pos[i][1] > 0.1)
+            .map(|i| w.rates.acc[i].norm())
+            .fold(0.0f64, f64::max)
+    };
+    let sph = worst(0, FallbackPair::Particle, false);
+    let (own, min) = (worst(1, FallbackPair::Particle, true), worst(1, FallbackPair::Min, true));
+    assert!(own < 1.5 * sph, "θ_i: a full-support particle at rest feels {own:.3} m/s² (n = 0's surface error {sph:.3})");
+    assert!(min > 5.0 * sph, "min(θ_i, θ_j) should push the rows under the blending zone: {min:.3} m/s² (n = 0: {sph:.3})");
 }

@@ -118,7 +118,7 @@ fn a_uniform_flow_is_advected_unchanged_and_crosses_the_faces() {
 fn momentum_is_conserved_in_a_periodic_box() {
     // every term of the momentum equation is a pair sum with (i, j) and (j, i) equal and
     // opposite: G(p|φ) (5.20) with ∇φ_ji = −∇φ_ij, D(μ,σ|φ) (5.22), the artificial viscosity
-    // (and the pair-symmetric surface fallback); so Σ m u is constant to round-off, for
+    // (the surface fallback is idle with every support full); so Σ m u is constant to round-off, for
     // any order n, while the velocities themselves change a lot
     let m = ((L / DX).round() as usize).pow(2);
     // deterministic "random" fields (a linear congruential sequence)
