@@ -30,8 +30,8 @@ def test_case_round_trips_and_names_bad_keys():
     c = sphi.Case.from_toml(CASE)
     assert c.name == "hydrostatic"
     assert c["particles.spacing"] == 0.01 and c["fluid.0.max"] == [1.0, 0.3]
-    c.set("sph.order", 1).set("probe.0.at", [0.5, 0.1])
-    assert c["sph.order"] == 1 and c["probe.0.at"] == [0.5, 0.1]
+    c.set("sph.order", 0).set("probe.0.at", [0.5, 0.1])
+    assert c["sph.order"] == 0 and c["probe.0.at"] == [0.5, 0.1]
     again = sphi.Case.from_dict(c.to_dict())
     assert again.to_toml() == c.to_toml()
     with pytest.raises(sphi.CaseError, match="ordr"):
