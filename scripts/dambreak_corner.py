@@ -3,6 +3,7 @@ cases/dambreak.toml through the impact with the probes sampled every 0.1 ms and 
 every 0.5 ms, then compares P0 with the pressure of the fluid particles next to the corner.
 
     python3 scripts/dambreak_corner.py [--out runs/validate/dambreak_corner] [--set KEY=VALUE ...]
+                                       [--report-only]
 
 Prints, for each P0 peak above 2.67 ρ0gH · 1.2 (the acceptance's upper bound), the largest
 pressure of a fluid particle within 1.3 Δx of the corner and how many are there. Writes
@@ -23,6 +24,7 @@ def main():
     ap.add_argument("--out", default=str(ROOT / "runs/validate/dambreak_corner"))
     ap.add_argument("--set", action="append", default=[], help="extra case override (repeatable)")
     ap.add_argument("--figure", default=str(ROOT / "docs/figures/dambreak_p0_corner.png"))
+    ap.add_argument("--report-only", action="store_true", help="report on the run already in --out")
     a = ap.parse_args()
     import h5py
     import numpy as np
@@ -32,7 +34,7 @@ def main():
             "--set", "time.end=0.5", "--set", "output.probe_every=0.0001", "--set", "output.snapshot_every=0.0005"]
     for s in a.set:
         args += ["--set", s]
-    if subprocess.run(args).returncode != 0:
+    if not a.report_only and subprocess.run(args).returncode != 0:
         sys.exit("the run failed")
     import tomllib
 
@@ -70,10 +72,12 @@ def main():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    m = pr["time"] >= 0.42
+    # from just before the first contact (P0 > 0.1 ρ0gH)
+    t0 = pr["time"][np.argmax(np.nan_to_num(p0) > 0.1)] - 0.002
+    m = pr["time"] >= t0
     fig, ax = plt.subplots(figsize=(10, 4))
     ax.plot(pr["tstar"][m], p0[m], lw=0.8, label="P0 (probe, every 0.1 ms)")
-    ax.plot(times[times >= 0.42] * ts, pmax[times >= 0.42], ".", ms=3,
+    ax.plot(times[times >= t0] * ts, pmax[times >= t0], ".", ms=3,
             label="largest pressure of a fluid particle within 1.3 Δx of the corner")
     ax.axhline(2.67 * 1.2, ls=":", c="k")
     ax.axhline(2.67 * 0.8, ls=":", c="k", label="2.67 ρ0gH ± 20%")
