@@ -271,8 +271,10 @@ fn bench_times_the_phases() {
     let num = |r: &Vec<String>, k: usize| r[k].parse::<f64>().unwrap_or_else(|_| panic!("column {k} of {r:?}"));
     for r in &rows {
         // columns: 1 method, 3 neighbours, 8–13 phases, 14 step, 16 bytes/particle
+        // Each of the six phases and the step is printed to 0.01 ms, so the printed sum may
+        // exceed the printed step by up to 7 × 0.005 ms of rounding (CI once saw 7.73 > 7.71).
         let phases: f64 = (8..=13).map(|k| num(r, k)).sum();
-        assert!(phases <= num(r, 14) * 1.001 + 0.01, "phases {phases} > step {}: {r:?}", num(r, 14));
+        assert!(phases <= num(r, 14) * 1.001 + 0.035 + 1e-9, "phases {phases} > step {}: {r:?}", num(r, 14));
         assert!(num(r, 16) > 200.0 && num(r, 16) < 5000.0, "{r:?}");
         assert!(num(r, 6) > 0.0, "{r:?}");
     }
