@@ -124,7 +124,53 @@ fn stream_wave<'py>(py: Python<'py>, period: f64, depth: f64, height: f64, g: f6
     d.set_item("stroke", w.paddle().stroke())?;
     // the stroke of (8.4) with (8.5), as summary.json's linear design gives it
     d.set_item("linear_stroke", sphi_core::wavemaker::WaveDesign::new(period, depth, Some(height), None, g, 1000.0).stroke)?;
+    d.set_item("series", PyStreamWave { w, g })?;
     Ok(d)
+}
+
+/// The Fourier series of a solved stream-function wave, evaluated on numpy arrays of X (m,
+/// from a crest, in the wave's frame) and y (m above the bed): the one implementation of
+/// the series, which the Python `StreamWave` broadcasts and shifts to the flume's x and t.
+#[pyclass(name = "StreamWaveSeries", module = "sphi._sphi", frozen)]
+struct PyStreamWave {
+    w: sphi_core::stream_function::StreamWave,
+    g: f64,
+}
+
+/// f applied pairwise to two arrays of one length.
+fn map2<'py, const K: usize>(x: PyReadonlyArray1<'py, f64>, y: PyReadonlyArray1<'py, f64>, f: impl Fn(f64, f64) -> [f64; K]) -> PyResult<[Vec<f64>; K]> {
+    let (x, y) = (x.as_slice().map_err(err)?, y.as_slice().map_err(err)?);
+    if x.len() != y.len() {
+        return Err(err(format!("x and y have different lengths ({} and {})", x.len(), y.len())));
+    }
+    let mut out: [Vec<f64>; K] = std::array::from_fn(|_| Vec::with_capacity(x.len()));
+    for (&a, &b) in x.iter().zip(y) {
+        for (o, v) in out.iter_mut().zip(f(a, b)) {
+            o.push(v);
+        }
+    }
+    Ok(out)
+}
+
+#[pymethods]
+impl PyStreamWave {
+    /// Surface elevation above the mean level, η(X) − e_0.
+    fn elevation<'py>(&self, py: Python<'py>, x: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        map(py, x, |q| self.w.surface(q).0 - self.w.e[0])
+    }
+    /// Velocity (u, v) in the fixed flume.
+    fn velocity<'py>(&self, py: Python<'py>, x: PyReadonlyArray1<'py, f64>, y: PyReadonlyArray1<'py, f64>) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+        let [u, v] = map2(x, y, |a, b| {
+            let (u, v) = self.w.velocity(a, b);
+            [u, v]
+        })?;
+        Ok((u.into_pyarray(py), v.into_pyarray(py)))
+    }
+    /// Gauge pressure over density p/ρ (Bernoulli in the wave's frame).
+    fn pressure_over_density<'py>(&self, py: Python<'py>, x: PyReadonlyArray1<'py, f64>, y: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let [p] = map2(x, y, |a, b| [self.w.pressure_over_density(a, b, self.g)])?;
+        Ok(p.into_pyarray(py))
+    }
 }
 
 /// A convolution filter w with its deconvolution filters φ_n, evaluated on numpy arrays.
@@ -437,6 +483,7 @@ fn _sphi(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(filter_spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(cli, m)?)?;
     m.add_class::<PyFilter>()?;
+    m.add_class::<PyStreamWave>()?;
     m.add("CaseError", m.py().get_type::<CaseError>())?;
     for f in [
         wrap_pyfunction!(case_normalize, m)?,

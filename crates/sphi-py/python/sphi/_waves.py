@@ -27,38 +27,31 @@ class StreamWave:
     def __init__(self, period, depth, height, g=9.81, modes=24):
         d = _stream_wave(float(period), float(depth), float(height), float(g), int(modes))
         self.period, self.depth, self.height, self.g = float(period), float(depth), float(height), float(g)
+        # the series itself is evaluated by sphi-core (the piston's own implementation)
+        self._series = d.pop("series")
         for key, value in d.items():
             setattr(self, key, value)
+
+    def _crest_frame(self, x, t, *more):
+        """X = x − c t + X_up (from a crest, in the wave's frame), broadcast with the other
+        arrays and flattened for the series; and the broadcast shape (`[()]` on the result
+        gives a numpy scalar for scalar arguments, as numpy's own functions do)."""
+        x, t = np.asarray(x, dtype=float), np.asarray(t, dtype=float)
+        arrays = np.broadcast_arrays(x - self.celerity * t + self.x_start, *(np.asarray(a, dtype=float) for a in more))
+        return [np.ascontiguousarray(a).ravel() for a in arrays], arrays[0].shape
 
     def eta(self, x, t):
         """Surface elevation above still water at distance x (m) from the paddle's start
         position and time t (s), once the wave has arrived; numpy broadcasting."""
-        x, t = np.asarray(x, dtype=float), np.asarray(t, dtype=float)
-        phase = self.k * (x - self.celerity * t + self.x_start)
-        j = np.arange(1, len(self.coefficients))
-        return np.sum(self.coefficients[1:] * np.cos(np.multiply.outer(phase, j)), axis=-1)
-
-    def _phase(self, x, t):
-        return self.k * (np.asarray(x, dtype=float) - self.celerity * np.asarray(t, dtype=float) + self.x_start)
-
-    def _frame_velocity(self, phase, y):
-        """(u − c, v) at phase k X and height y above the bed (the wave's frame)."""
-        y = np.asarray(y, dtype=float)
-        u, v = -self.frame_speed + 0.0 * (phase + y), 0.0 * (phase + y)
-        for j, b in enumerate(self.stream_coefficients, start=1):
-            jk = j * self.k
-            # cosh(jk y)/cosh(jk D), sinh(jk y)/cosh(jk D) without overflow in deep water
-            s = np.exp(jk * (y - self.depth)) / (1.0 + np.exp(-2.0 * jk * self.depth))
-            ey = np.exp(-2.0 * jk * y)
-            u = u + b * jk * s * (1.0 + ey) * np.cos(j * phase)
-            v = v + b * jk * s * (1.0 - ey) * np.sin(j * phase)
-        return u, v
+        (big_x,), shape = self._crest_frame(x, t)
+        return self._series.elevation(big_x).reshape(shape)[()]
 
     def velocity(self, x, y, t):
         """Velocity (u, v) (m/s) in the flume at x from the paddle's start, y above the bed
         (inside the water) and time t; numpy broadcasting."""
-        u, v = self._frame_velocity(self._phase(x, t), y)
-        return u + self.celerity, v
+        (big_x, y), shape = self._crest_frame(x, t, y)
+        u, v = self._series.velocity(big_x, y)
+        return u.reshape(shape)[()], v.reshape(shape)[()]
 
     def pressure(self, x, y, t, rho=1000.0):
         """Gauge pressure (Pa) at x, y, t inside the water: Bernoulli in the wave's frame,
@@ -70,8 +63,8 @@ class StreamWave:
         >>> bool(abs(w.pressure(x, w.depth + w.eta(x, 0.0), 0.0)) < 0.1)   # the surface
         True
         """
-        u, v = self._frame_velocity(self._phase(x, t), y)
-        return rho * (self.bernoulli - self.g * np.asarray(y, dtype=float) - 0.5 * (u * u + v * v))
+        (big_x, y), shape = self._crest_frame(x, t, y)
+        return rho * self._series.pressure_over_density(big_x, y).reshape(shape)[()]
 
     def __repr__(self):
         return f"StreamWave(T={self.period}, h0={self.depth}, H={self.height}: L={self.wavelength:.4f} m, c={self.celerity:.4f} m/s, S={self.stroke:.4f} m)"
