@@ -150,11 +150,23 @@ pub fn read(dir: &Path) -> Result<Checkpoint, CliError> {
         .map(|k| usize::try_from(k).ok().and_then(|k| Kind::ALL.get(k).copied()).ok_or_else(|| bad("particle kind")))
         .collect::<Result<Vec<_>, _>>()?;
     let kind_len = kind.len();
+    let (vel, rho, pr) = (d2("velocity")?, d1("density")?, d1("pressure")?);
+    // a checkpoint written before the Verlet integrator has no previous state; it has no
+    // `verlet_steps` either, so a resumed Verlet run starts with an Euler step, which does
+    // not read it
+    let (vel_prev, rho_prev, p_prev) = if f.link_exists("velocity_previous") {
+        (d2("velocity_previous")?, d1("density_previous")?, d1("pressure_previous")?)
+    } else {
+        (vel.clone(), rho.clone(), pr.clone())
+    };
     let p = Particles {
         pos: d2("position")?,
-        vel: d2("velocity")?,
-        rho: d1("density")?,
-        p: d1("pressure")?,
+        vel,
+        rho,
+        p: pr,
+        vel_prev,
+        rho_prev,
+        p_prev,
         mass: d1("mass")?,
         kind,
         flag: di("flag")?,
@@ -171,7 +183,7 @@ pub fn read(dir: &Path) -> Result<Checkpoint, CliError> {
     };
     let n = p.pos.len();
     let lens = [p.vel.len(), p.rho.len(), p.p.len(), p.mass.len(), p.kind.len(), p.flag.len(), p.rho_s.len(), p.p_s.len()];
-    let lens2 = [p.vel_s.len(), p.normal.len(), p.completeness.len(), p.dry.len(), p.psi.len(), p.id.len()];
+    let lens2 = [p.vel_s.len(), p.normal.len(), p.completeness.len(), p.dry.len(), p.psi.len(), p.id.len(), p.vel_prev.len(), p.rho_prev.len(), p.p_prev.len()];
     if lens.iter().chain(lens2.iter()).any(|&l| l != n) {
         return Err(bad("fields of different lengths"));
     }

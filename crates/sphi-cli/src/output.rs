@@ -422,6 +422,9 @@ pub(crate) fn put_particles(g: &hdf5::Group, p: &sphi_core::particles::Particles
     let id: Vec<i32> = p.id.iter().map(|&d| d as i32).collect();
     puti("id", &id)?;
     if all {
+        put2("velocity_previous", vec2(&p.vel_prev))?;
+        put1("density_previous", &p.rho_prev)?;
+        put1("pressure_previous", &p.p_prev)?;
         put2("normal", vec2(&p.normal))?;
         put1("completeness", &p.completeness)?;
         let dry: Vec<i32> = p.dry.iter().map(|&d| d as i32).collect();

@@ -121,14 +121,24 @@ fn resume_without_a_checkpoint_is_a_clear_error() {
 }
 
 /// The same with a moving piston and a control volume: the paddle's work, the walls'
-/// motion and the ψ markers survive a checkpoint (cases/wave.toml, coarse and short).
+/// motion and the ψ markers survive a checkpoint (cases/wave.toml, coarse and short); with
+/// either integrator (Verlet's previous state is in the checkpoint, and the cut falls between
+/// two of its Euler steps).
 #[test]
 fn a_resumed_wave_run_is_bit_identical() {
-    let base = std::env::temp_dir().join(format!("sphi-test-restart-wave-{}", std::process::id()));
+    for integrator in ["predictor-corrector", "verlet"] {
+        a_resumed_wave_run_is_bit_identical_with(integrator);
+    }
+}
+
+fn a_resumed_wave_run_is_bit_identical_with(integrator: &str) {
+    let base = std::env::temp_dir().join(format!("sphi-test-restart-wave-{integrator}-{}", std::process::id()));
     let (full, cut) = (base.join("full"), base.join("cut"));
+    let integrator = format!("time.integrator={integrator}");
     let args = |out: &Path| -> Vec<String> {
         let mut a: Vec<String> = vec!["sphi".into(), root().join("cases/wave.toml").display().to_string()];
         for s in [
+            integrator.as_str(),
             "particles.spacing=0.02",
             "time.end=0.06",
             "output.snapshot_every=0.007",

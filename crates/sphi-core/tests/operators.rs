@@ -180,11 +180,20 @@ fn thread_count_does_not_change_results() {
 
 /// The same with everything a case can switch on: walls (extrapolated pressure, wall stress,
 /// damped force, dry particles), the pressure equation with its diffusion, δ-SPH, artificial
-/// viscosity, the surface fallback, n = 1, shifting, and the adaptive Δt.
+/// viscosity, the surface fallback, n = 1, shifting, and the adaptive Δt; with either
+/// integrator.
 #[test]
 fn thread_count_does_not_change_a_full_case() {
+    for integrator in ["predictor-corrector", "verlet"] {
+        thread_count_does_not_change_a_full_case_with(integrator);
+    }
+}
+
+fn thread_count_does_not_change_a_full_case_with(integrator: &str) {
     let text = include_str!("../../../cases/hydrostatic.toml");
-    let sets: Vec<String> = ["sph.order=1", "sph.shifting=2.0", "physics.nu=1e-3"].iter().map(|s| s.to_string()).collect();
+    let mut sets: Vec<String> = ["sph.order=1", "sph.shifting=2.0", "physics.nu=1e-3"].iter().map(|s| s.to_string()).collect();
+    sets.push(format!("time.integrator={integrator}"));
+    sets.push("time.verlet_euler_every=7".into());
     let case = sphi_core::case::Case::from_toml_str(text, &sets).unwrap();
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
@@ -199,7 +208,7 @@ fn thread_count_does_not_change_a_full_case() {
     let a = run(1);
     let b = run(2);
     assert!(a.1.iter().any(|v| v.norm() > 1e-4), "nothing moved");
-    assert!(a == b, "results differ between 1 and 2 threads");
+    assert!(a == b, "results differ between 1 and 2 threads ({integrator})");
 }
 
 /// δ-SPH density diffusion (Molteni & Colagrossi 2009) is δ h c ∇²ρ: exact for a quadratic

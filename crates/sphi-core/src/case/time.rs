@@ -3,7 +3,21 @@
 use super::{check::*, invalid, CaseError};
 use serde::{Deserialize, Serialize};
 
-/// `[time]`: the end time and the adaptive time-step rule's coefficients.
+/// The time integrator (`time.integrator`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Integrator {
+    /// Monaghan's (1989) predictor–corrector (5.33)–(5.35): two right-hand-side evaluations
+    /// per step
+    #[default]
+    PredictorCorrector,
+    /// Verlet as DualSPHysics runs it (Monaghan 1994): u^{n+1} = u^{n−1} + (Δt_{n−1} + Δt_n) a^n,
+    /// x^{n+1} = x^n + Δt u^n + ½Δt² a^n, one evaluation per step, with an Euler step every
+    /// `time.verlet_euler_every` steps against the odd–even decoupling of leapfrog
+    Verlet,
+}
+
+/// `[time]`: the end time, the integrator and the adaptive time-step rule's coefficients.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Time {
@@ -27,6 +41,18 @@ pub struct Time {
     /// Δt floor: below it the run stops (s)
     #[serde(default = "d_dtmin")]
     pub min_dt: f64,
+    /// the time integrator
+    #[serde(default)]
+    pub integrator: Integrator,
+    /// with the Verlet integrator, an Euler step every this many steps (DualSPHysics has 40;
+    /// 10 here: with 40 the dam break's water leaks through the bed after the impact,
+    /// docs/THEORY.md, "Time integration")
+    #[serde(default = "d_euler_every")]
+    pub verlet_euler_every: u64,
+}
+
+fn d_euler_every() -> u64 {
+    10
 }
 
 fn d_cfl() -> f64 {
@@ -62,6 +88,10 @@ impl Time {
                 return Err(invalid(k, format!("coefficient {v} is above 2; explicit schemes need < 1")));
             }
         }
-        positive("time.min_dt", t.min_dt)
+        positive("time.min_dt", t.min_dt)?;
+        if t.verlet_euler_every == 0 {
+            return Err(invalid("time.verlet_euler_every", "must be at least 1 (1: every step is an Euler step)"));
+        }
+        Ok(())
     }
 }

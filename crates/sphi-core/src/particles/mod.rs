@@ -73,6 +73,12 @@ pub struct Particles<const D: usize> {
     pub p_s: Vec<f64>,
     /// smoothed (density-weighted) velocity ũ_h (5.28)
     pub vel_s: Vec<Vector<D>>,
+    /// u at the previous step (the Verlet integrator's u^{n−1}; the current u otherwise)
+    pub vel_prev: Vec<Vector<D>>,
+    /// ρ at the previous step (Verlet's ρ^{n−1})
+    pub rho_prev: Vec<f64>,
+    /// p at the previous step (Verlet's p^{n−1})
+    pub p_prev: Vec<f64>,
     /// the wall's outward unit normal (boundary particles; zero for fluid)
     pub normal: Vec<Vector<D>>,
     /// kernel completeness Σ_j w_ij dΩ_j (self included): ≈ 1 with a full support, less at a
@@ -129,6 +135,9 @@ impl<const D: usize> Particles<D> {
         self.rho_s.push(rho);
         self.p_s.push(p);
         self.vel_s.push(vel);
+        self.vel_prev.push(vel);
+        self.rho_prev.push(rho);
+        self.p_prev.push(p);
         self.normal.push(Vector::<D>::zeros());
         self.completeness.push(1.0);
         self.dry.push(false);
@@ -146,6 +155,9 @@ impl<const D: usize> Particles<D> {
         apply(&mut self.pos, perm, &mut s.vec);
         apply(&mut self.vel, perm, &mut s.vec);
         apply(&mut self.vel_s, perm, &mut s.vec);
+        apply(&mut self.vel_prev, perm, &mut s.vec);
+        apply(&mut self.rho_prev, perm, &mut s.f);
+        apply(&mut self.p_prev, perm, &mut s.f);
         apply(&mut self.normal, perm, &mut s.vec);
         apply(&mut self.rho, perm, &mut s.f);
         apply(&mut self.p, perm, &mut s.f);
@@ -183,6 +195,9 @@ impl<const D: usize> Particles<D> {
         compact(&mut self.rho_s, keep);
         compact(&mut self.p_s, keep);
         compact(&mut self.vel_s, keep);
+        compact(&mut self.vel_prev, keep);
+        compact(&mut self.rho_prev, keep);
+        compact(&mut self.p_prev, keep);
         compact(&mut self.normal, keep);
         compact(&mut self.completeness, keep);
         compact(&mut self.dry, keep);
@@ -193,7 +208,7 @@ impl<const D: usize> Particles<D> {
     /// Heap bytes held by the fields (their capacities).
     pub fn memory_bytes(&self) -> usize {
         bytes_of(&self.pos) + bytes_of(&self.vel) + bytes_of(&self.rho) + bytes_of(&self.p) + bytes_of(&self.mass) + bytes_of(&self.kind) + bytes_of(&self.flag)
-            + bytes_of(&self.rho_s) + bytes_of(&self.p_s) + bytes_of(&self.vel_s) + bytes_of(&self.normal) + bytes_of(&self.completeness)
+            + bytes_of(&self.rho_s) + bytes_of(&self.p_s) + bytes_of(&self.vel_s) + bytes_of(&self.vel_prev) + bytes_of(&self.rho_prev) + bytes_of(&self.p_prev) + bytes_of(&self.normal) + bytes_of(&self.completeness)
             + bytes_of(&self.dry) + bytes_of(&self.psi) + bytes_of(&self.id)
     }
 

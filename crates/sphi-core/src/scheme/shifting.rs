@@ -122,6 +122,10 @@ impl Shifting {
             p.vel[i] += s.du;
             p.p[i] += s.dp;
             p.rho[i] += s.drho;
+            // the previous state (Verlet's) is carried to the new position the same way
+            p.vel_prev[i] += s.du;
+            p.p_prev[i] += s.dp;
+            p.rho_prev[i] += s.drho;
         }
     }
 }

@@ -7,6 +7,6 @@ pub mod state;
 pub mod step_rule;
 
 pub use guards::{Guard, GuardRules, Removal, SolverError};
-pub use integrator::PredictorCorrector;
+pub use integrator::Stepper;
 pub use state::{Clock, Removed, RunState, Works};
 pub use step_rule::StepRule;

@@ -15,6 +15,10 @@ pub struct Clock {
     pub step: u64,
     /// the last Δt taken
     pub dt: f64,
+    /// Verlet steps taken in a row (0 at the start and after a predictor–corrector step):
+    /// the particles' previous state is Verlet's u^{n−1} only when this is > 0
+    #[serde(default)]
+    pub verlet_steps: u64,
 }
 
 /// Works accumulated over the run (J, per unit depth in 2D): rolled back with the clock

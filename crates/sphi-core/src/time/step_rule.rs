@@ -1,15 +1,20 @@
 //! The time-step rule: fixed, or the minimum of the acoustic, viscous, thermal and force
 //! limits (docs/THEORY.md, "Stability"); each part gives its own limit.
 
-use crate::case::Time;
+use crate::case::{Integrator, Time};
 use crate::particles::Particles;
 use crate::passes::rates::Rates;
 use crate::scheme::Scheme;
 use rayon::prelude::*;
 
-/// The coefficients of the limits, and the floor below which the run stops.
+/// The coefficients of the limits, the floor below which the run stops, and the integrator
+/// the steps are taken with (the `[time]` table).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepRule {
+    /// the time integrator
+    pub integrator: Integrator,
+    /// with Verlet, an Euler step every this many steps
+    pub euler_every: u64,
     /// a fixed Δt (s), if the case gives one
     pub fixed: Option<f64>,
     /// acoustic: Δt ≤ C Δx/(c + |u|max)
@@ -27,7 +32,16 @@ pub struct StepRule {
 impl StepRule {
     /// The rule of a case's `[time]` table.
     pub fn from_case(t: &Time) -> Self {
-        StepRule { fixed: t.dt, cfl: t.cfl, viscous: t.viscous, thermal: t.thermal, force: t.force, min: t.min_dt }
+        StepRule {
+            integrator: t.integrator,
+            euler_every: t.verlet_euler_every,
+            fixed: t.dt,
+            cfl: t.cfl,
+            viscous: t.viscous,
+            thermal: t.thermal,
+            force: t.force,
+            min: t.min_dt,
+        }
     }
 
     /// The time step the rule allows for the state `pt` with the rates of its evaluation.

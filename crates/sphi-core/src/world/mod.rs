@@ -11,6 +11,7 @@ mod timing;
 pub use timing::PhaseTimes;
 
 use crate::boundary::{self, extrapolation::WallWork, WallModel};
+use crate::case::Integrator;
 use crate::filters::kernel_table::KernelTable;
 use crate::neighbours::{NeighbourList, NeighbourSearch, Periodicity, Skin};
 use crate::particles::{bytes_of, reorder::Reorder, Kind, Particles};
@@ -20,7 +21,7 @@ use crate::passes::terms::Neighbourhood;
 use crate::passes::{self, Packed, PairKernel};
 use crate::scheme::{shifting::Shift, Forcing, Scheme};
 use crate::time::guards::GuardWork;
-use crate::time::{GuardRules, PredictorCorrector, Removal, RunState, SolverError, StepRule};
+use crate::time::{GuardRules, Stepper, Removal, RunState, SolverError, StepRule};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -87,7 +88,7 @@ pub struct World<const D: usize> {
     pub times: PhaseTimes,
     search: Box<dyn NeighbourSearch<D>>,
     skin: Skin<D>,
-    integrator: PredictorCorrector<D>,
+    integrator: Stepper<D>,
     work: Workspaces<D>,
     /// fluid particles at set-up (the guards' reference count)
     fluid0: usize,
@@ -118,7 +119,7 @@ impl<const D: usize> World<D> {
             times: PhaseTimes::default(),
             search,
             skin: Skin::default(),
-            integrator: PredictorCorrector::default(),
+            integrator: Stepper::default(),
             work: Workspaces::default(),
             fluid0,
         }
@@ -257,39 +258,23 @@ impl<const D: usize> World<D> {
         if dt.is_nan() || dt < self.step_rule.min {
             return Err(SolverError::DtCollapse { dt, min: self.step_rule.min, step: clock.step, time: clock.time });
         }
-        let (motion, evolve_p) = (self.scheme.motion, self.scheme.closure.evolves_pressure());
-        self.integrator.save(&self.state.particles);
+        let history = self.step_rule.integrator == Integrator::Verlet;
+        self.integrator.save(&self.state.particles, history);
         let t0 = clock.time;
-        // predictor: y½ = y0 + Δt/2 f(y0)   (rates of the last evaluation are f(y0))
-        self.integrator.advance(&mut self.state.particles, &self.rates, 0.5 * dt, motion, evolve_p);
-        self.wall.place_moving(&mut self.state.particles, self.integrator.start_positions(), t0, t0 + 0.5 * dt);
-        self.eval_time = t0 + 0.5 * dt;
-        self.evaluate();
-        // corrector: y½ = y0 + Δt/2 f(y½)
-        self.integrator.advance(&mut self.state.particles, &self.rates, 0.5 * dt, motion, evolve_p);
-        let pt = &self.state.particles;
-        // boundary work rate (6.12) at the half step
-        let mut wdot = 0.0;
-        for i in 0..pt.len() {
-            if pt.kind[i].is_fluid() {
-                wdot += self.rates.momentum[i].wall_force.dot(&pt.vel[i]);
-            }
-        }
-        // the moving boundaries' power on the fluid at the half step (serial sum: the same
-        // for every thread count)
-        let pdot = self.rates.paddle_power();
-        // final: y1 = 2 y½ − y0, r1 = r0 + Δt u½
-        self.integrator.finish(&mut self.state.particles, dt, motion, evolve_p, &self.periodic);
-        self.wall.place_moving(&mut self.state.particles, self.integrator.start_positions(), t0, t0 + dt);
+        let (wdot, pdot) = match self.step_rule.integrator {
+            Integrator::PredictorCorrector => self.advance_predictor_corrector(t0, dt),
+            Integrator::Verlet => self.advance_verlet(t0, dt),
+        };
         let (clock0, works0) = (self.state.clock, self.state.works);
         self.state.works.boundary += wdot * dt;
         self.state.works.paddle += pdot * dt;
         self.state.clock.time = t0 + dt;
         self.state.clock.step += 1;
         self.state.clock.dt = dt;
+        self.state.clock.verlet_steps = if history { clock.verlet_steps + 1 } else { 0 };
         if let Err(e) = self.guards.check_finite(&self.state) {
             // back to the state saved at the start of the step, clock and works included
-            self.integrator.restore(&mut self.state.particles);
+            self.integrator.restore(&mut self.state.particles, history);
             (self.state.clock, self.state.works) = (clock0, works0);
             self.eval_time = t0;
             self.evaluate();
@@ -317,6 +302,51 @@ impl<const D: usize> World<D> {
             Ok(())
         })?;
         Ok(dt)
+    }
+
+    /// The predictor–corrector's step from t0 to t0 + Δt (5.33)–(5.35), with the boundary
+    /// work rate (6.12) and the moving boundaries' power at the half step.
+    fn advance_predictor_corrector(&mut self, t0: f64, dt: f64) -> (f64, f64) {
+        let (motion, evolve_p) = (self.scheme.motion, self.scheme.closure.evolves_pressure());
+        // predictor: y½ = y0 + Δt/2 f(y0)   (rates of the last evaluation are f(y0))
+        self.integrator.advance(&mut self.state.particles, &self.rates, 0.5 * dt, motion, evolve_p);
+        self.wall.place_moving(&mut self.state.particles, self.integrator.start_positions(), t0, t0 + 0.5 * dt);
+        self.eval_time = t0 + 0.5 * dt;
+        self.evaluate();
+        // corrector: y½ = y0 + Δt/2 f(y½)
+        self.integrator.advance(&mut self.state.particles, &self.rates, 0.5 * dt, motion, evolve_p);
+        let powers = self.wall_powers();
+        // final: y1 = 2 y½ − y0, r1 = r0 + Δt u½
+        self.integrator.finish(&mut self.state.particles, dt, motion, evolve_p, &self.periodic);
+        self.wall.place_moving(&mut self.state.particles, self.integrator.start_positions(), t0, t0 + dt);
+        powers
+    }
+
+    /// The Verlet step from t0 to t0 + Δt with the rates of the state at t0 (one evaluation
+    /// per step: the one at the end of the step); the wall powers at t0.
+    fn advance_verlet(&mut self, t0: f64, dt: f64) -> (f64, f64) {
+        let (motion, evolve_p) = (self.scheme.motion, self.scheme.closure.evolves_pressure());
+        let clock = self.state.clock;
+        // the first step after a start or a predictor–corrector step has no u^{n−1}
+        let euler = clock.verlet_steps % self.step_rule.euler_every == 0;
+        let powers = self.wall_powers();
+        self.integrator.verlet(&mut self.state.particles, &self.rates, dt, clock.dt, euler, motion, evolve_p, &self.periodic);
+        self.wall.place_moving(&mut self.state.particles, self.integrator.start_positions(), t0, t0 + dt);
+        powers
+    }
+
+    /// The boundary work rate (6.12), Σ_fluid f_wall·u, and the moving boundaries' power on
+    /// the fluid, of the last evaluation's rates and the current velocities (serial sums:
+    /// the same for every thread count).
+    fn wall_powers(&self) -> (f64, f64) {
+        let pt = &self.state.particles;
+        let mut wdot = 0.0;
+        for i in 0..pt.len() {
+            if pt.kind[i].is_fluid() {
+                wdot += self.rates.momentum[i].wall_force.dot(&pt.vel[i]);
+            }
+        }
+        (wdot, self.rates.paddle_power())
     }
 
     /// Run guards; if one stops the run after another removed particles in this step, the
