@@ -9,12 +9,14 @@ Methods (the `--set` keys each one changes from the case file):
 * delta-sph  the case as shipped: WCSPH + δ-SPH density diffusion (δ = 0.1)
 * delta-sph-nofit  the same without the FIT (sph.fit = false: ⟨ρ_h⟩ = ρ, ũ = u), textbook
              WCSPH as the reference codes run it (cases/bench_dambreak.toml)
+* delta-sph-verlet  the shipped method with the Verlet integrator (one evaluation per step)
 * les        explicit LES: δ-SPH + a Smagorinsky eddy viscosity (C_s = 0.12), no artificial viscosity
 * sph-i-1    SPH-i n = 1: the pressure equation (5.30) with α, quintic spline, N_n = 19,
              lattice correction, surface fallback, particle shifting
 * sph-i-2    the same with n = 2
 * sph-i-1-cons  sph-i-1 with the energy-conserving divergence (sph.divergence = "defiltered":
              u_j for ũ_j in (5.21), docs/THEORY.md)
+* sph-i-1-cons-verlet  sph-i-1-cons with the Verlet integrator
 Plots need matplotlib (the .venv of scripts/test has it).
 """
 
@@ -35,10 +37,12 @@ METHODS = {
     "wcsph": ["pressure.delta=0.0"],
     "delta-sph": [],
     "delta-sph-nofit": ["sph.fit=false"],
+    "delta-sph-verlet": ["time.integrator=verlet"],
     "les": ["viscosity.smagorinsky=0.12", "viscosity.artificial=0.0"],
     "sph-i-1": SPHI_I + ["sph.order=1"],
     "sph-i-2": SPHI_I + ["sph.order=2"],
     "sph-i-1-cons": SPHI_I + ["sph.order=1", "sph.divergence=defiltered"],
+    "sph-i-1-cons-verlet": SPHI_I + ["sph.order=1", "sph.divergence=defiltered", "time.integrator=verlet"],
 }
 INSTANTS = [0.425, 1.100, 1.550, 1.625]
 

@@ -33,8 +33,11 @@ CASE = ROOT / "cases" / "taylor_green.toml"
 
 # the keys each method changes from the shipped case
 METHODS = {
-    # the shipped method: WCSPH + δ-SPH + Morris viscosity + shifting at the largest |u|
+    # the shipped method: WCSPH + δ-SPH + Morris viscosity + shifting at the largest |u|, Verlet
     "delta-plus": [],
+    # the same with the predictor–corrector (two evaluations per step; the shipped method
+    # until 2026-12-18)
+    "delta-plus-pc": ["time.integrator=predictor-corrector"],
     # the same with the thesis's viscous stress (5.22) instead of Morris's operator
     "delta-plus-stress": ["viscosity.operator=stress"],
     # shifting as Lind et al. (each particle's |u|), Wendland C2 N_n = 21: sphi's earlier best
