@@ -61,14 +61,15 @@ proptest! {
         prop_assert!((total - 1.0).abs() < 1e-6, "{spec:?} dim {dim}: {total}");
     }
 
-    /// w is even and ∇w = w'(|r|) r̂ is odd; w' agrees with a Richardson-extrapolated central
-    /// difference (a test oracle only: the library differentiates exactly).
+    /// The exact radial derivative w' agrees with a Richardson-extrapolated central
+    /// difference of w (a test oracle only: the library differentiates exactly), and w peaks
+    /// at the origin. (w is a function of |q| by construction, so its evenness is not a
+    /// property to test; the oddness of the pair gradient that momentum conservation rests on
+    /// is tested where it matters, in periodic.rs's momentum_is_conserved_in_a_periodic_box.)
     #[test]
-    fn even_value_odd_gradient(spec in any_kernel(), dim in dims(), frac in 0.02f64..0.98) {
+    fn exact_derivative_matches_differences(spec in any_kernel(), dim in dims(), frac in 0.02f64..0.98) {
         let w = ConvolutionFilter::from_spec(&spec, dim).unwrap();
         let q = frac * w.support();
-        prop_assert_eq!(w.w(q), w.w(-q));
-        // radial derivative at −q seen along r̂ = −x̂ is −w'(q): odd gradient
         let d = w.dw_dq(q);
         let h = 1e-3;
         let fd = |h: f64| (w.w(q + h) - w.w(q - h)) / (2.0 * h);
