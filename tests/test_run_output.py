@@ -17,7 +17,7 @@ def run_dir(tmp_path_factory, sphi_cmd):
     out = tmp_path_factory.mktemp("hydro")
     r = subprocess.run(
         [*sphi_cmd, str(ROOT / "cases" / "hydrostatic.toml"), "--set", "time.end=0.03", "--set", "output.snapshot_every=0.01",
-         "--out", str(out), "--quiet"],
+         "--set", "output.probe_every=0.001", "--out", str(out), "--quiet"],
         capture_output=True, text=True,
     )
     assert r.returncode == 0, r.stderr
@@ -78,11 +78,18 @@ def test_csv_and_summary(run_dir):
     assert set(e[0]) == {"time", "kinetic", "potential", "boundary_work", "fluid_particles", "tke", "dissipation", "enstrophy_power",
                          "paddle_power", "paddle_work", "paddle_force_x", "paddle_force_y",
                          "p_bf", "p_nf", "p_vf", "p_hf", "p_in", "p_fs", "p_rotation"}
-    # no moving wall in the tank: no paddle power; P_in (7.8) is the sum of its four parts
+    # no moving wall in the tank: no paddle power
     assert all(float(r["paddle_power"]) == 0 for r in e)
-    for r in e:
-        parts = sum(float(r[k]) for k in ("p_bf", "p_nf", "p_vf", "p_hf"))
-        assert abs(parts - float(r["p_in"])) <= 1e-6 * (abs(parts) + 1e-9) + 1e-12
+    # the body force's power P_bf = Σ m g·u (7.24), from the velocities, is the rate of
+    # change of the potential energy Σ m g y, from the positions: −∫ P_bf dt (trapezoid over
+    # the 1-ms samples, second order) against ΔE_pot over the tank's first 0.03 s (the water
+    # settles by 5 J; measured agreement 0.08%, 7.7% with 10-ms samples)
+    t = [float(r["time"]) for r in e]
+    pbf = [float(r["p_bf"]) for r in e]
+    work = -sum(0.5 * (pbf[k] + pbf[k + 1]) * (t[k + 1] - t[k]) for k in range(len(e) - 1))
+    d_pot = float(e[-1]["potential"]) - float(e[0]["potential"])
+    assert d_pot < -1.0, d_pot
+    assert abs(work - d_pot) < 5e-3 * abs(d_pot), (work, d_pot)
     # Σ m k̃ is a sum of squares (4.17); P_ω = −μ Σ ω² dΩ (7.22); ε̃ ≥ 0 for n = 0 (w' ≤ 0)
     assert all(float(r["tke"]) >= 0 and float(r["enstrophy_power"]) <= 0 and float(r["dissipation"]) >= 0 for r in e)
     assert float(e[-1]["tke"]) > 0
