@@ -237,7 +237,8 @@ impl<const D: usize> World<D> {
         self.step_rule.allowed(&self.scheme, &self.state.particles, &self.rates)
     }
 
-    /// One predictor–corrector step (Monaghan 1989, as (5.33)–(5.35)); returns Δt.
+    /// One step of the case's integrator (the predictor–corrector (5.33)–(5.35) or Verlet,
+    /// `time.integrator`); returns Δt.
     ///
     /// On a non-finite field the world is put back to the state at the start of the step
     /// (the last good state) before the error is returned; a guard that stops the run
