@@ -37,6 +37,9 @@ fn exact_column_is_p9_to_1e6() {
     assert!((t.l_exact[2] - PRINTED_EXACT[2]).abs() <= half_ulp(7));
     // L_4 printed 0.00942152 is 2.5e-5 from exact arithmetic (0.009421281); the thesis's
     // own φ_4 column gives 0.00943111, so its L_4 carries a numerical error of that size.
+    // The bound 3e-5 is that gap with a 20% margin: it records how far the printed figure is
+    // from exact arithmetic, not how exact ours is — that is checked against a quadrature
+    // of φ_n to 1e-8 for every kernel and order in properties.rs (phi_moments_match_exact).
     let rel4 = (t.l_exact[4] - PRINTED_EXACT[4]).abs() / PRINTED_EXACT[4];
     assert!(rel4 < 3e-5, "L_4 rel {rel4:.2e}");
 }
