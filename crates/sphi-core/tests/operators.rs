@@ -11,6 +11,8 @@
 //! β and λ are within the lattice-consistency error of 1. That error depends strongly on
 //! n and N_n (docs/THEORY.md, "Lattice consistency of ∇φ_n"); at N_n = 91 with the
 //! rational kernel p = 9 it is < 1e-4 (n = 0), < 1e-3 (n = 1), < 1e-2 (n = 2).
+//! β comes from the solver's own kernel table; the last test checks that table, and β,
+//! against the closed-form φ_n of the Gaussian, which shares no code with it.
 
 use sphi_core::filters::kernel_table::KernelTable;
 use sphi_core::case::{Case, PressureModel};
@@ -481,4 +483,60 @@ end = 1.0
     let (own, min) = (worst(1, FallbackPair::Particle, true), worst(1, FallbackPair::Min, true));
     assert!(own < 1.5 * sph, "θ_i: a full-support particle at rest feels {own:.3} m/s² (n = 0's surface error {sph:.3})");
     assert!(min > 5.0 * sph, "min(θ_i, θ_j) should push the rows under the blending zone: {min:.3} m/s² (n = 0: {sph:.3})");
+}
+
+/// The kernel table against closed forms it does not share code with: the Gaussian
+/// w = e^{−q²}/π has ŵ = e^{−k²/4}, so the deconvolution by D² = 1/ŵ² (3.78) is
+/// e^{k²/2} = Σ (−∇²/2)^m/m!, and with ∇²e^{−q²} = (4q² − 4)e^{−q²},
+/// ∇⁴e^{−q²} = (16q⁴ − 64q² + 32)e^{−q²} (2D):
+///   φ_0 = e^{−q²}/π,  φ_1 = (3 − 2q²)e^{−q²}/π,  φ_2 = (7 − 10q² + 2q⁴)e^{−q²}/π.
+/// Cut at q = 6 (e^{−36}: the cut is below round-off, and n ≤ 2 is allowed there). The
+/// table's φ_n and dφ_n/dq, and the lattice moment β the tests above take from the table,
+/// must be these.
+#[test]
+fn kernel_table_and_beta_match_the_closed_form_gaussian() {
+    use std::f64::consts::PI;
+    let closed = |n: usize, q: f64| -> (f64, f64) {
+        let e = (-q * q).exp() / PI;
+        let (q2, q3) = (q * q, q * q * q);
+        match n {
+            0 => (e, -2.0 * q * e),
+            1 => ((3.0 - 2.0 * q2) * e, (4.0 * q3 - 10.0 * q) * e),
+            _ => ((7.0 - 10.0 * q2 + 2.0 * q2 * q2) * e, (-34.0 * q + 28.0 * q3 - 4.0 * q3 * q2) * e),
+        }
+    };
+    let h = smoothing_length(25.0, DX);
+    for n in 0..=2 {
+        let t = table(&KernelSpec::Gaussian { cutoff: 6.0 }, 2, n).unwrap();
+        // the table interpolates linearly (Δq = 1/4096): within 2e-7 of the peak
+        // (filters/kernel_table.rs); its values at the nodes are exact
+        let scale = 2e-7 * closed(n, 0.0).0;
+        for k in 0..=500 {
+            let q = 5.9 * k as f64 / 500.0;
+            let (phi, dphi) = closed(n, q);
+            let v = t.eval(q);
+            assert!((v.phi - phi).abs() < scale, "n {n}, q {q}: φ {} vs closed form {phi}", v.phi);
+            assert!((v.dphi - dphi).abs() < scale, "n {n}, q {q}: dφ/dq {} vs closed form {dphi}", v.dphi);
+        }
+        // β = Σ dΩ (∂φ/∂x)(−x_j) x_j over the lattice from the closed form
+        let reach = (6.0 * h / DX).ceil() as i32 + 1;
+        let mut beta = 0.0;
+        for i in -reach..=reach {
+            for j in -reach..=reach {
+                let (x, y) = (i as f64 * DX, j as f64 * DX);
+                let r = x.hypot(y);
+                if r > 0.0 && r < 6.0 * h {
+                    beta += DX * DX * closed(n, r / h).1 / h.powi(3) * (-x / r) * x;
+                }
+            }
+        }
+        let (from_table, _) = lattice_moments(&t, h);
+        // (the interpolation's 2e-7 of the peak, summed with signs: 1.5e-8 measured at n = 0)
+        assert!((beta - from_table).abs() < 1e-7, "n {n}: β {from_table} from the table, {beta} from the closed form");
+        // the continuum value: ∫ ∂φ/∂x (−x) dΩ = ∫ φ dΩ = 1 (for a Gaussian on a lattice of
+        // h = 1.41 Δx the aliasing error is small, and grows with n as φ̂_n = ŵ Σ (k²/2)^m/m!
+        // does at the first alias k = 2π/Δx: ×40 for n = 1, ×800 for n = 2; measured
+        // −2.2e-7, −8.5e-6, −1.6e-4)
+        assert!((beta - 1.0).abs() < [1e-6, 4e-5, 1e-3][n], "n {n}: β = {beta}");
+    }
 }
