@@ -79,9 +79,13 @@ fn bad_cases_give_one_line_errors_naming_the_key() {
 /// ρ0 g (h0 − y) = 2354.4 Pa. n = 0: mean over 0.05–0.2 s within 1%, every sample within 3%
 /// (the start excites a ±2% acoustic oscillation that the pressure equation's diffusion
 /// damps). n = 1: the hydrostatic state is not its discrete equilibrium (the 15-s run
-/// settles at +0.8%, its top rows slightly compressed), so the start rings more: mean
-/// within 2.5%, samples within 6% (measured: mean +1.8% over 0.05–0.2 s, samples −1.0% … +5.0%;
-/// the long run's 1% criteria are in docs/VALIDATION.md).
+/// settles at +0.8%, its top rows slightly compressed), and over the first 0.2 s the column
+/// is still compressing towards it: the mean over 0.05–0.2 s is +1.7% (2026-12-18; +1.6% over
+/// the last two whole acoustic periods 4h0/c = 0.07 s, so it is an offset, not the ringing),
+/// samples −1.0% … +5.0%. The bounds, mean 2.5% and samples 6%, are therefore not a physical
+/// criterion but the envelope of that start transient with a third of margin: what they
+/// catch is a start that blows up or drifts away; the physical criterion (1% of ρ0 g (h0 − y)
+/// once settled) is the 15-s validation's (docs/VALIDATION.md, "Hydrostatic tank (thesis 8.1)").
 #[test]
 fn short_hydrostatic_run_writes_everything() {
     for (order, mean_tol, sample_tol) in [(0, 0.01, 0.03), (1, 0.025, 0.06)] {
