@@ -39,7 +39,8 @@ def interface_tilt(g, h, kernel="wendland-c2"):
     interface between particles away from the walls, from each interface particle's colour
     gradient corrected to be exact for linear fields. A twin of the Rust code, so that runs
     written before the definition changed can be reported with it; tests/test_wetbed.py
-    checks that the two agree. Needs scipy."""
+    checks it (and the solver's, through the CLI) against interfaces drawn at known angles.
+    Needs scipy."""
     import numpy as np
     from scipy.spatial import cKDTree
 

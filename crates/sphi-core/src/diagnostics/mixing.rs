@@ -109,3 +109,70 @@ pub fn mixing(world: &World<2>, cell: f64) -> Mixing {
     out
 }
 
+#[cfg(test)]
+mod tests {
+    //! The tilt of interfaces whose angle is known by construction, drawn into a wall-free
+    //! square lattice (no boundary particles: the whole interface counts). The reference is
+    //! the angle the flags were drawn with, not another implementation of the sums.
+    use super::*;
+    use crate::filters::kernel::KernelSpec;
+    use crate::setup::lattice::{periodic_box, quiet_case, smoothing_length, table};
+
+    const N: usize = 64;
+    const DX: f64 = 0.01;
+
+    /// A 0.64 m × 0.64 m lattice of fluid at rest (64 × 64 particles, Wendland C2,
+    /// N_n = 21, not periodic), each particle flagged by `flag(x, y)`, evaluated once (the
+    /// neighbour lists and volumes the diagnostic reads).
+    fn lattice(flag: impl Fn(f64, f64) -> i32) -> World<2> {
+        let h = smoothing_length(21.0, DX);
+        let mut w = periodic_box(N, N, DX, &quiet_case(DX, 10.0), h, table(&KernelSpec::WendlandC2, 2, 0).unwrap(), [false, false]);
+        for i in 0..w.state.particles.len() {
+            let [x, y] = [w.state.particles.pos[i][0], w.state.particles.pos[i][1]];
+            w.state.particles.flag[i] = flag(x, y);
+        }
+        w.evaluate();
+        w
+    }
+
+    /// +1 on the upstream side of the straight line through (x0, y0) whose upper end leans
+    /// downstream by `deg` from the vertical, −1 on the other side: its tilt is `deg`.
+    fn leaning(deg: f64, x0: f64, y0: f64) -> World<2> {
+        let (s, c) = deg.to_radians().sin_cos();
+        lattice(move |x, y| if -(x - x0) * c + (y - y0) * s > 0.0 { 1 } else { -1 })
+    }
+
+    #[test]
+    fn the_tilt_of_a_straight_interface_is_the_angle_it_was_drawn_at() {
+        // the lattice draws the line as a staircase: its mean angle is the line's within
+        // 1.6° (measured: worst −10° through (0.32, 0.32), −11.57°), through three offsets
+        // of the line against the lattice
+        for (x0, y0) in [(0.32, 0.32), (0.3213, 0.3187), (0.3231, 0.3249)] {
+            for deg in [-60.0, -30.0, -10.0, 5.0, 20.0, 37.0, 45.0, 70.0] {
+                let m = mixing(&leaning(deg, x0, y0), 4.0 * DX);
+                assert!((m.tilt_deg - deg).abs() < 2.0, "{deg}° through ({x0}, {y0}): measured {}", m.tilt_deg);
+                // both sides of a line 0.64–0.91 m long, a support (2.6 Δx) deep each
+                assert!(m.interface_particles > 250 && m.interface_particles < 400, "{}", m.interface_particles);
+            }
+            // the lattice's mirror symmetry makes these exact: vertical with the +1 body
+            // upstream, +1 lying on −1, +1 under −1
+            for deg in [0.0, 90.0, -90.0] {
+                let m = mixing(&leaning(deg, x0, y0), 4.0 * DX);
+                assert!((m.tilt_deg - deg).abs() < 1e-9, "{deg}° through ({x0}, {y0}): measured {}", m.tilt_deg);
+            }
+        }
+    }
+
+    #[test]
+    fn the_tilt_is_the_mean_angle_along_the_interface() {
+        // +1 everywhere but the lower right corner x > 0.48, y < 0.48: a vertical interface
+        // 0.48 m long (0°) and a flat one 0.16 m long (90°), so the length-weighted mean is
+        // 90 × 0.16/0.64 = 22.5° (measured 22.37°). The mean normal (the chord from one end
+        // to the other) would give atan(0.16/0.48) = 18.4°.
+        let m = mixing(&lattice(|x, y| if x < 0.48 || y > 0.48 { 1 } else { -1 }), 4.0 * DX);
+        assert!((m.tilt_deg - 22.5).abs() < 1.0, "{}", m.tilt_deg);
+        // one body only: no interface, no tilt, no mixing
+        let one = mixing(&lattice(|_, _| -1), 4.0 * DX);
+        assert!(one.tilt_deg.is_nan() && one.interface_particles == 0 && one.measure == 0.0);
+    }
+}
