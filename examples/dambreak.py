@@ -1,10 +1,12 @@
 """Run the dam break of thesis 8.2 from Python and plot a snapshot coloured by the turbulent
 kinetic energy k̃ (4.17), with the wall-pressure sensor against time.
 
-    python examples/dambreak.py [END_TIME] [OUT_DIR]      (defaults: 1.1 s, runs/dambreak_py)
+    python examples/dambreak.py [END_TIME] [OUT_DIR] [SPACING]
+    (defaults: 1.1 s, runs/dambreak_py, the case's Δx = 0.01 m)
 
 At t = 1.1 s the backward plunging jet falls onto the flow (thesis Fig 8.6c). The default
-resolution (Δx = 0.01 m) takes about 2 minutes on 2 cores to 1.1 s.
+resolution (Δx = 0.01 m) takes about 2 minutes on 2 cores to 1.1 s; a coarser SPACING is a
+quick look (0.03 m: 200 particles, the column's collapse in seconds).
 """
 
 import sys
@@ -16,13 +18,15 @@ import sphi.plot
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def main(end=1.1, out="runs/dambreak_py"):
+def main(end=1.1, out="runs/dambreak_py", spacing=None):
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     case = sphi.Case.from_toml(ROOT / "cases" / "dambreak.toml").set("time.end", end)
+    if spacing is not None:
+        case.set("particles.spacing", spacing)
     result = sphi.run(case, out=out, overwrite=True)
     fig, ax = plt.subplots(2, 1, figsize=(10, 7))
     sphi.plot.snapshot(result, -1, field="tke", ax=ax[0], cmap="viridis")
@@ -43,4 +47,5 @@ def main(end=1.1, out="runs/dambreak_py"):
 
 
 if __name__ == "__main__":
-    main(float(sys.argv[1]) if len(sys.argv) > 1 else 1.1, sys.argv[2] if len(sys.argv) > 2 else "runs/dambreak_py")
+    a = sys.argv[1:]
+    main(float(a[0]) if a else 1.1, a[1] if len(a) > 1 else "runs/dambreak_py", float(a[2]) if len(a) > 2 else None)

@@ -4,12 +4,13 @@ the Navier–Stokes equations), and optionally the Taylor–Green vortex
 u = −U cos kx sin ky, v = U sin kx cos ky, p = −ρU²/4 (cos 2kx + cos 2ky), whose kinetic
 energy falls as exp(−4νk²t).
 
-    python examples/periodic_box.py [END_TIME] [OUT_DIR] [--taylor-green] [--order N]
-    (defaults: 1 s, runs/periodic_box)
+    python examples/periodic_box.py [END_TIME] [OUT_DIR] [--taylor-green] [--order N] [--particles N]
+    (defaults: 1 s, runs/periodic_box, 40 particles per side)
 
 Measured (40 × 40 particles, Re = UL/ν = 100, c = 10U, Wendland C2, N_n = 21):
 * shear wave, n = 0: E(1 s)/E(0) = 0.481 against 0.454 (the discrete viscosity is 7% low at
-  this resolution); n = 1 with shifting 0.449.
+  this resolution); n = 1 with shifting 0.449. At 20 × 20 (`--particles 20`, seconds) the
+  decay rate is 12% below 2νk².
 * Taylor–Green, n = 0 with particle shifting: E(1 s)/E(0) = 0.083 against 0.206 (vortex amplitude 0.26
   against 0.45). The vortex's stagnation
   points stretch the Lagrangian particle arrangement by e^{kUt}; standard SPH is known to
@@ -28,11 +29,11 @@ L, U, NU, RHO0 = 1.0, 1.0, 0.01, 1000.0
 K = 2 * np.pi / L
 
 
-def box(end, order, shifting):
+def box(end, order, shifting, n=40):
     return sphi.Case.from_dict({
         "name": "periodic_box",
         "domain": {"min": [0.0, 0.0], "max": [L, L], "periodic": [True, True]},
-        "particles": {"spacing": L / 40},
+        "particles": {"spacing": L / n},
         "fluid": [{"min": [0.0, 0.0], "max": [L, L]}],
         "physics": {"rho0": RHO0, "c": 10 * U, "nu": NU, "gravity": [0.0, 0.0]},
         "sph": {"kernel": "wendland-c2", "neighbours": 21, "order": order, "shifting": shifting},
@@ -42,8 +43,8 @@ def box(end, order, shifting):
     })
 
 
-def main(end=1.0, out="runs/periodic_box", taylor_green=False, order=0):
-    case = box(end, order, 2.0 if (taylor_green or order > 0) else 0.0)
+def main(end=1.0, out="runs/periodic_box", taylor_green=False, order=0, n=40):
+    case = box(end, order, 2.0 if (taylor_green or order > 0) else 0.0, n)
     xy = case.particles()["position"]
     x, y = xy[:, 0], xy[:, 1]
     if taylor_green:
@@ -86,5 +87,6 @@ if __name__ == "__main__":
     a.add_argument("out", nargs="?", default="runs/periodic_box")
     a.add_argument("--taylor-green", action="store_true")
     a.add_argument("--order", type=int, default=0)
+    a.add_argument("--particles", type=int, default=40, help="particles per side of the box")
     args = a.parse_args()
-    main(args.end, args.out, args.taylor_green, args.order)
+    main(args.end, args.out, args.taylor_green, args.order, args.particles)
