@@ -93,8 +93,8 @@ fn d_wallp() -> WallPressure {
 }
 
 impl Boundary {
-    /// Spring constants ≥ 0; r0 as a length or in spacings, not both.
-    pub(crate) fn validate(&self) -> Result<(), CaseError> {
+    /// Spring constants ≥ 0; r0 as a length or in spacings (at most 5 Δx), not both.
+    pub(crate) fn validate(&self, dx: f64) -> Result<(), CaseError> {
         let b = self;
         nonneg("boundary.ks", b.ks)?;
         if let Some(kd) = b.kd {
@@ -102,6 +102,11 @@ impl Boundary {
         }
         if let Some(r0) = b.r0 {
             positive("boundary.r0", r0)?;
+            // as for r0_spacings: a range of many spacings reaches across the fluid (and
+            // r0 = 1e308 made the walls fling the particles to infinity)
+            if r0 > 5.0 * dx {
+                return Err(invalid("boundary.r0", format!("{r0} m is more than 5 particle spacings ({dx} m): far beyond the wall's first layer")));
+            }
         }
         if let Some(r) = b.r0_spacings {
             positive("boundary.r0_spacings", r)?;

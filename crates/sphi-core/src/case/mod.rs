@@ -199,7 +199,7 @@ impl Case {
         self.sph.validate(self)?;
         self.viscosity.validate()?;
         self.pressure.validate()?;
-        self.boundary.validate()?;
+        self.boundary.validate(self.particles.spacing)?;
         self.time.validate()?;
         for (k, p) in self.probe.iter().enumerate() {
             p.validate(k, self)?;

@@ -71,10 +71,21 @@ impl<const D: usize> CellList<D> {
                     per[k] = dims[k] >= 3;
                 }
                 None => {
+                    // in f64 first: a particle flung far away (before the guards remove it)
+                    // makes span/size huge or infinite
                     let span = (hi[k] - lo[k]).max(0.0);
-                    dims[k] = ((span / size).floor() as usize + 1).min(1 << 20);
+                    dims[k] = (span / size).floor().clamp(0.0, ((1 << 20) - 1) as f64) as usize + 1;
                 }
             }
+        }
+        // At most a few cells per particle: a far-flung particle would otherwise make an
+        // empty grid too large to allocate. The cells past the last one are clamped into
+        // it (`cell_coords`), so the 3^D stencil still finds every pair; only the lumped
+        // cells get slower. Normal runs are far below the cap and unchanged.
+        let cap = (4 * pos.len()).clamp(1 << 16, 1 << 28);
+        while dims.iter().product::<usize>() > cap {
+            let Some(k) = (0..D).filter(|&k| periodic.period[k].is_none() && dims[k] > 1).max_by_key(|&k| dims[k]) else { break };
+            dims[k] = dims[k].div_ceil(2);
         }
         Grid { lo, size, dims, periodic: per }
     }

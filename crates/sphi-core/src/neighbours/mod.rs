@@ -157,5 +157,24 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn far_flung_particles_do_not_blow_up_the_grid() {
+        // a blown-up step can fling particles anywhere before the guards see them: the
+        // cell list must neither overflow its cell count nor allocate an empty grid the
+        // size of the span, and must still find every pair (including the far pair)
+        let mut pos = lattice(10, 0.6);
+        pos.push(Vector::<2>::new(1e12, -3e11));
+        pos.push(Vector::<2>::new(1e12 + 0.5, -3e11));
+        pos.push(Vector::<2>::new(1e300, 1e300));
+        for r in [1.1, 2.6] {
+            let expect = brute(&pos, r, &Periodicity::none());
+            let mut s = Backend::CellList.build::<2>();
+            let mut out = NeighbourList::default();
+            s.update(&pos, r, &Periodicity::none(), &mut out);
+            assert_eq!(out.lists, expect, "r {r}");
+            assert!(s.memory_bytes() < 64 << 20, "{} bytes", s.memory_bytes());
+        }
+    }
 }
 
