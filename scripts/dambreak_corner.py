@@ -66,6 +66,26 @@ def main():
         if near.any():
             print(f"{pr['tstar'][i]:7.3f}  {p0[i]:7.2f}  {p[near].max() / unit:12.2f}  {near.sum():12d}")
     print(f"P0 max {np.nanmax(p0):.2f} ρ0gH; largest corner-particle pressure {np.nanmax(pmax):.2f} ρ0gH")
+    # the first-contact phase: from the contact (P0 > 0.1 ρ0gH) until the quarter disc of
+    # radius 2 Δx at the corner (π Δx² of water: three particles at the initial spacing)
+    # holds three or more fluid particles in every later snapshot; before that, one or two
+    # particles alone at the corner ring between compression and tension (docs/VALIDATION.md)
+    dx = case["particles"]["spacing"]
+    count = np.array([(np.hypot(f[s]["position"][:, 0] - corner[0], f[s]["position"][:, 1] - corner[1]) < 2 * dx)[f[s]["kind"][:] == 0].sum()
+                      for s in sorted(f.keys())])
+    contact = pr["time"][np.argmax(np.nan_to_num(p0) > 0.1)]
+    thin = np.nonzero((times >= contact) & (count < 3))[0]
+    end = times[thin[-1] + 1] if len(thin) and thin[-1] + 1 < len(times) else (contact if not len(thin) else np.inf)
+    after = (pr["time"] >= end) & np.isfinite(p0)
+    if after.any():
+        print(f"first-contact phase: t√(g/H) {contact * ts:.3f}–{end * ts:.3f}; P0 max after it {p0[after].max():.2f} ρ0gH "
+              f"(raw maximum {np.nanmax(p0):.2f})")
+    else:
+        print(f"first-contact phase: from t√(g/H) {contact * ts:.3f} to beyond the run's end (the corner never holds three particles for good)")
+    if "P0s_star" in pr.dtype.names:
+        p0s = pr["P0s_star"]
+        print(f"P0s (the 0.03 m sensor at the corner): max {np.nanmax(p0s):.2f} ρ0gH, after the first-contact phase "
+              f"{np.nanmax(np.where(pr['time'] >= end, p0s, np.nan)) if np.isfinite(end) else float('nan'):.2f} ρ0gH")
 
     import matplotlib
 

@@ -13,7 +13,10 @@ output.reference_length = H. Standard library only. For each run:
   front reaches the wall;
 * the second pressure peak: the largest P over t√(g/H) ∈ [4.5, 7.5] and its time
   (acceptance 5.5–6.5);
-* P0 max / (ρ0 g H) (acceptance within 20% of 2.67);
+* P0 max / (ρ0 g H) (acceptance within 20% of 2.67): the point probe's raw maximum (the
+  first contact's one-particle spike, docs/VALIDATION.md), and the maximum of P0s, the wall
+  pressure averaged over a 0.03 m sensor at the corner (where the case has it);
+  scripts/dambreak_corner.py gives P0's maximum after the first-contact phase;
 * the wall time, steps and particles.
 """
 
@@ -55,6 +58,7 @@ def report(run: Path) -> dict:
     first = [(r["P_star"], r["tstar"]) for r in p if r["tstar"] < 4.5]
     peak1, t1 = max(first) if first else (float("nan"), float("nan"))
     p0 = [r["P0_star"] for r in p if math.isfinite(r["P0_star"])]
+    p0s = [r["P0s_star"] for r in p if "P0s_star" in r and math.isfinite(r["P0s_star"])]
     return {
         "run": run.name,
         "status": s["status"],
@@ -73,6 +77,7 @@ def report(run: Path) -> dict:
         "first_peak": (peak1, t1),
         "second_peak": (peak2, t2),
         "p0_max": max(p0) if p0 else float("nan"),
+        "p0s_max": max(p0s) if p0s else float("nan"),
         "lost": s.get("fluid_particles_lost"),
     }
 
@@ -88,7 +93,8 @@ def main(argv):
         print(f"- impact (P > 0.1 ρ0gH) at t√(g/H) = {r['impact_tstar']:.3f} (2.3–2.6: {ok(2.3 <= r['impact_tstar'] <= 2.6)}); front at the wall at {r['front_at_wall_tstar']:.3f}")
         print(f"- first peak P/ρ0gH = {r['first_peak'][0]:.3f} at {r['first_peak'][1]:.3f}")
         print(f"- second peak P/ρ0gH = {r['second_peak'][0]:.3f} at t√(g/H) = {r['second_peak'][1]:.3f} (5.5–6.5: {ok(5.5 <= r['second_peak'][1] <= 6.5)})")
-        print(f"- P0 max / ρ0gH = {r['p0_max']:.3f} (2.67 ± 20%: {ok(abs(r['p0_max'] / 2.67 - 1) < 0.2)})")
+        print(f"- P0 max / ρ0gH = {r['p0_max']:.3f}, the raw point probe (2.67 ± 20%: {ok(abs(r['p0_max'] / 2.67 - 1) < 0.2)})")
+        print(f"- P0s max / ρ0gH = {r['p0s_max']:.3f}, over the 0.03 m sensor (2.67 ± 20%: {ok(abs(r['p0s_max'] / 2.67 - 1) < 0.2)})")
         print(f"- fluid particles lost: {r['lost']}")
         print()
 
