@@ -62,7 +62,18 @@ impl<const D: usize> Periodicity<D> {
         let mut d = a - b;
         for (k, p) in self.period.iter().enumerate() {
             if let Some(l) = p {
-                d[k] -= l * (d[k] / l).round();
+                // (d/l).round() without the libm call `round` compiles to on baseline
+                // x86-64 (9% of a periodic run's time): the same value, bit for bit, for
+                // the |d/l| < 1.5 of wrapped positions (round is half away from zero)
+                let r = d[k] / l;
+                let n = if r.abs() < 0.5 {
+                    0.0f64.copysign(r) // as round: −0 for r in (−½, 0]
+                } else if r.abs() < 1.5 {
+                    r.signum()
+                } else {
+                    r.round()
+                };
+                d[k] -= l * n;
             }
         }
         d
@@ -156,6 +167,38 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The minimum image is d − L round(d/L), bit for bit, over the whole range of d/L
+    /// (halves, their neighbours in the last bit, far values, ±0, NaN).
+    #[test]
+    fn minimum_image_is_the_rounded_one() {
+        let l = 3.2;
+        let per = Periodicity::<2> { lo: Vector::<2>::zeros(), period: [Some(l), None] };
+        let mut rs: Vec<f64> = (-4000..=4000).map(|k| k as f64 / 1000.0).collect();
+        for h in [0.5f64, 1.5, 2.5] {
+            for v in [h, -h] {
+                rs.extend([v, f64::from_bits(v.to_bits() + 1), f64::from_bits(v.to_bits() - 1)]);
+            }
+        }
+        rs.extend([0.0, -0.0, 1e300, -1e300]);
+        let (mut state, mut n) = (0x2545F4914F6CDD1Du64, 0);
+        while n < 20_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            rs.push((state >> 11) as f64 / (1u64 << 53) as f64 * 6.0 - 3.0);
+            n += 1;
+        }
+        for r in rs {
+            let d = r * l;
+            let got = per.displacement(&Vector::<2>::new(d, 1.0), &Vector::<2>::zeros());
+            let want = d - l * (d / l).round();
+            assert_eq!(got[0].to_bits(), want.to_bits(), "d/L = {r}: {} vs {want}", got[0]);
+            assert_eq!(got[1], 1.0);
+        }
+        let nan = per.displacement(&Vector::<2>::new(f64::NAN, 0.0), &Vector::<2>::zeros());
+        assert!(nan[0].is_nan());
     }
 
     #[test]
