@@ -61,6 +61,7 @@ RUNS = {
     "hydrostatic_n0_pressure": ("hydrostatic", ["time.end=0.035", "sph.order=0", "sph.kernel=wendland-c2",
                                                 "sph.neighbours=21", "pressure.delta=0.0", "physics.nu=1e-3"]),
     "periodic_tg": (None, []),
+    "periodic_wave": ("periodic_wave", ["time.end=0.03"]),
 }
 
 # a periodic Taylor–Green box (no shipped case yet): periodic axes, viscosity, initial fields

@@ -100,11 +100,17 @@ fn filter_spectrum<'py>(
     Ok(d)
 }
 
-/// The steady nonlinear wave of a stream-function paddle (sphi_core::waves::stream_function).
+/// The steady nonlinear wave of a stream-function paddle (sphi_core::waves::stream_function):
+/// of period T, or (`period=None`) of the given wavelength, as a periodic box holds it.
 #[pyfunction]
-#[pyo3(signature = (period, depth, height, g=9.81, modes=sphi_core::waves::wavemaker::STREAM_MODES))]
-fn stream_wave<'py>(py: Python<'py>, period: f64, depth: f64, height: f64, g: f64, modes: usize) -> PyResult<Bound<'py, PyDict>> {
-    for (name, v) in [("period", period), ("depth", depth), ("height", height), ("g", g)] {
+#[pyo3(signature = (period, depth, height, g=9.81, modes=sphi_core::waves::wavemaker::STREAM_MODES, wavelength=None))]
+fn stream_wave<'py>(py: Python<'py>, period: Option<f64>, depth: f64, height: f64, g: f64, modes: usize, wavelength: Option<f64>) -> PyResult<Bound<'py, PyDict>> {
+    let (given, value) = match (period, wavelength) {
+        (Some(t), None) => ("period", t),
+        (None, Some(l)) => ("wavelength", l),
+        _ => return Err(err("give the period or the wavelength (period=None), not both")),
+    };
+    for (name, v) in [(given, value), ("depth", depth), ("height", height), ("g", g)] {
         if !(v.is_finite() && v > 0.0) {
             return Err(err(format!("{name} must be positive and finite, got {v}")));
         }
@@ -112,8 +118,12 @@ fn stream_wave<'py>(py: Python<'py>, period: f64, depth: f64, height: f64, g: f6
     if !(4..=64).contains(&modes) {
         return Err(err(format!("modes must be in 4..=64, got {modes}")));
     }
-    let w = py.detach(|| sphi_core::waves::stream_function::StreamWave::solve(period, depth, height, g, modes)).map_err(err)?;
+    use sphi_core::waves::stream_function::StreamWave;
+    let w = py
+        .detach(|| if given == "period" { StreamWave::solve(value, depth, height, g, modes) } else { StreamWave::solve_for_wavelength(value, depth, height, g, modes) })
+        .map_err(err)?;
     let d = PyDict::new(py);
+    d.set_item("period", w.period)?;
     d.set_item("wavelength", w.wavelength())?;
     d.set_item("k", w.k)?;
     d.set_item("celerity", w.celerity)?;
@@ -124,7 +134,7 @@ fn stream_wave<'py>(py: Python<'py>, period: f64, depth: f64, height: f64, g: f6
     d.set_item("x_start", w.up_crossing())?;
     d.set_item("stroke", w.paddle().stroke())?;
     // the stroke of (8.4) with (8.5), as summary.json's linear design gives it
-    d.set_item("linear_stroke", sphi_core::waves::wavemaker::WaveDesign::new(period, depth, Some(height), None, g, 1000.0).stroke)?;
+    d.set_item("linear_stroke", sphi_core::waves::wavemaker::WaveDesign::new(w.period, depth, Some(height), None, g, 1000.0).stroke)?;
     d.set_item("series", PyStreamWave { w, g })?;
     Ok(d)
 }

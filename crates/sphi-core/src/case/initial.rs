@@ -16,9 +16,18 @@ pub struct Initial {
     /// an analytic initial field for the fluid particles the blocks create
     #[serde(default)]
     pub field: Option<InitialField>,
-    /// its velocity amplitude U (m/s)
+    /// its velocity amplitude U (m/s) (`"taylor-green"`)
     #[serde(default = "one")]
     pub amplitude: f64,
+    /// the wave's crest-to-trough height H (m) (`"stream-wave"`)
+    #[serde(default)]
+    pub height: Option<f64>,
+    /// the still-water depth h0 (m) over the bed at y = 0 (`"stream-wave"`)
+    #[serde(default)]
+    pub depth: Option<f64>,
+    /// how many wavelengths the periodic box holds (`"stream-wave"`; default 1)
+    #[serde(default)]
+    pub waves: Option<u32>,
 }
 
 fn one() -> f64 {
@@ -27,7 +36,7 @@ fn one() -> f64 {
 
 impl Default for Initial {
     fn default() -> Self {
-        Initial { file: None, field: None, amplitude: one() }
+        Initial { file: None, field: None, amplitude: one(), height: None, depth: None, waves: None }
     }
 }
 
@@ -40,6 +49,13 @@ pub enum InitialField {
     /// `domain.min`), the exact decaying solution of the Navier–Stokes equations with
     /// u ∝ exp(−2νk²t)
     TaylorGreen,
+    /// a steady nonlinear wave (the stream-function solution, `crate::waves::stream_function`)
+    /// of height `initial.height` on still depth `initial.depth` over a bed at y = 0, its
+    /// wavelength the box's x period over `initial.waves`: the fluid particles below its
+    /// surface (the others are left out), with its velocity and Bernoulli pressure; at t = 0
+    /// the mean level's up-crossing sits at `domain.min` x, as in `sphi.stream_wave`'s
+    /// x = 0 at t = 0
+    StreamWave,
 }
 
 impl Initial {
@@ -59,8 +75,39 @@ impl Initial {
             if !(d.periodic[0] && d.periodic[1]) || (lx - ly).abs() > 1e-9 * lx {
                 return Err(invalid("initial.field", "\"taylor-green\" needs a square box periodic on both axes"));
             }
-            if self.file.is_some() {
-                return Err(invalid("initial.field", "give initial.file or initial.field, not both"));
+        }
+        if self.field.is_some() && self.file.is_some() {
+            return Err(invalid("initial.field", "give initial.file or initial.field, not both"));
+        }
+        let wave_keys = [("initial.height", self.height), ("initial.depth", self.depth)];
+        if let Some(InitialField::StreamWave) = self.field {
+            let d = &case.domain;
+            if !d.periodic[0] || d.periodic[1] {
+                return Err(invalid("initial.field", "\"stream-wave\" needs a box periodic in x (its wavelength) and not in y"));
+            }
+            if !(case.physics.gravity[1] < 0.0) || case.physics.gravity[0] != 0.0 {
+                return Err(invalid("initial.field", "\"stream-wave\" needs gravity along −y (physics.gravity = [0, −g])"));
+            }
+            for (key, v) in wave_keys {
+                positive(key, v.ok_or_else(|| invalid(key, "is needed by initial.field = \"stream-wave\""))?)?;
+            }
+            let (h, depth) = (self.height.unwrap_or(0.0), self.depth.unwrap_or(0.0));
+            // beyond about 0.8 h0 no steady wave exists (the breaking limit is 0.78 in
+            // shallow water); the solve would fail anyway, this says why
+            if h >= 0.8 * depth {
+                return Err(invalid("initial.height", format!("{h} m is above the breaking limit of a wave on {depth} m of water (about 0.78 h0)")));
+            }
+            if !(d.min[1] < 0.0 && d.max[1] > depth + h) {
+                return Err(invalid("domain", format!("the box must reach below the bed (y = 0) and above the crest (y = {:.4} m at most)", depth + h)));
+            }
+            if self.waves == Some(0) {
+                return Err(invalid("initial.waves", "must be at least 1"));
+            }
+        } else {
+            for (key, v) in wave_keys.iter().map(|(k, v)| (*k, v.is_some())).chain([("initial.waves", self.waves.is_some())]) {
+                if v {
+                    return Err(invalid(key, "is a key of initial.field = \"stream-wave\""));
+                }
             }
         }
         Ok(())

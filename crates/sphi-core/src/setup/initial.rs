@@ -100,24 +100,66 @@ impl InitialFields {
 }
 
 /// Set the velocity, pressure and density of every fluid particle from an analytic field
-/// (the density from the closure's inverse equation of state, the mass ρ Δx²).
-pub(crate) fn apply_field(p: &mut crate::particles::Particles<2>, field: crate::case::InitialField, case: &crate::case::Case, closure: &crate::scheme::Closure) {
+/// (the density from the closure's inverse equation of state, the mass ρ Δx²); a wave
+/// also leaves out the particles above its surface.
+pub(crate) fn apply_field(p: &mut crate::particles::Particles<2>, field: crate::case::InitialField, case: &crate::case::Case, closure: &crate::scheme::Closure) -> Result<(), CaseError> {
     use crate::case::InitialField;
-    let (d, dx, u0, rho0) = (&case.domain, case.particles.spacing, case.initial.amplitude, case.physics.rho0);
+    use crate::particles::Vector;
+    let (d, dx, rho0) = (&case.domain, case.particles.spacing, case.physics.rho0);
+    let fluid: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i].is_fluid()).collect();
+    let set = |p: &mut crate::particles::Particles<2>, i: usize, u: Vector<2>, pr: f64| {
+        p.vel[i] = u;
+        p.p[i] = pr;
+        p.rho[i] = closure.density_of(pr);
+        p.mass[i] = p.rho[i] * dx * dx;
+        (p.rho_s[i], p.p_s[i], p.vel_s[i]) = (p.rho[i], p.p[i], p.vel[i]);
+    };
     match field {
         InitialField::TaylorGreen => {
-            let k = 2.0 * std::f64::consts::PI / (d.max[0] - d.min[0]);
-            for i in 0..p.len() {
-                if !p.kind[i].is_fluid() {
-                    continue;
-                }
+            let (k, u0) = (2.0 * std::f64::consts::PI / (d.max[0] - d.min[0]), case.initial.amplitude);
+            for i in fluid {
                 let (x, y) = (p.pos[i][0] - d.min[0], p.pos[i][1] - d.min[1]);
-                p.vel[i] = crate::particles::Vector::<2>::new(-u0 * (k * x).cos() * (k * y).sin(), u0 * (k * x).sin() * (k * y).cos());
-                p.p[i] = -0.25 * rho0 * u0 * u0 * ((2.0 * k * x).cos() + (2.0 * k * y).cos());
-                p.rho[i] = closure.density_of(p.p[i]);
-                p.mass[i] = p.rho[i] * dx * dx;
-                (p.rho_s[i], p.p_s[i], p.vel_s[i]) = (p.rho[i], p.p[i], p.vel[i]);
+                let u = Vector::<2>::new(-u0 * (k * x).cos() * (k * y).sin(), u0 * (k * x).sin() * (k * y).cos());
+                set(p, i, u, -0.25 * rho0 * u0 * u0 * ((2.0 * k * x).cos() + (2.0 * k * y).cos()));
             }
         }
+        InitialField::StreamWave => {
+            let wave = stream_wave(case)?;
+            let x_up = wave.up_crossing();
+            let g = -case.physics.gravity[1];
+            let crest = wave.surface(0.0).0;
+            // the highest lattice row must reach the crest's, or the wave would be cut
+            let top = fluid.iter().map(|&i| p.pos[i][1]).fold(f64::NEG_INFINITY, f64::max) + 0.5 * dx;
+            if top < crest - 0.5 * dx {
+                return Err(CaseError::Invalid {
+                    key: "fluid".into(),
+                    msg: format!("the fluid reaches y = {top:.4} m, below the wave's crest at {crest:.4} m: the wave would be cut"),
+                });
+            }
+            let mut keep = vec![true; p.len()];
+            for i in fluid {
+                // X from a crest in the wave's frame, as sphi.stream_wave's eta(x, 0)
+                let (x, y) = (p.pos[i][0] - d.min[0] + x_up, p.pos[i][1]);
+                if y > wave.surface(x).0 {
+                    keep[i] = false;
+                    continue;
+                }
+                let (u, v) = wave.velocity(x, y);
+                set(p, i, Vector::<2>::new(u, v), rho0 * wave.pressure_over_density(x, y, g));
+            }
+            p.retain(&keep);
+        }
     }
+    Ok(())
+}
+
+/// The steady wave of `initial.field = "stream-wave"`: wavelength the box's x period over
+/// `initial.waves`.
+pub fn stream_wave(case: &crate::case::Case) -> Result<crate::waves::stream_function::StreamWave, CaseError> {
+    use crate::waves::{stream_function::StreamWave, wavemaker::STREAM_MODES};
+    let (d, i) = (&case.domain, &case.initial);
+    let length = (d.max[0] - d.min[0]) / i.waves.unwrap_or(1) as f64;
+    let (height, depth) = (i.height.unwrap_or(0.0), i.depth.unwrap_or(0.0));
+    StreamWave::solve_for_wavelength(length, depth, height, -case.physics.gravity[1], STREAM_MODES)
+        .map_err(|e| CaseError::Invalid { key: "initial.height".into(), msg: e.to_string() })
 }

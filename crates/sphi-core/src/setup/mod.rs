@@ -202,7 +202,7 @@ pub fn build_with(case: &Case, init: Option<&InitialFields>) -> Result<World<2>,
         apply_initial(&mut p, init, case, &closure, &walls)?;
     }
     if let Some(field) = case.initial.field {
-        initial::apply_field(&mut p, field, case, &closure);
+        initial::apply_field(&mut p, field, case, &closure)?;
     }
     if p.is_empty() {
         return Err(invalid("fluid", "the fluid blocks contain no particle at this spacing".into()));

@@ -172,6 +172,37 @@ impl StreamWave {
         Ok(StreamWave { period, depth, height, k, celerity: 2.0 * PI / (k * period), frame_speed: z[2 * n + 1], e, b, bernoulli: z[2 * n + 3], residual })
     }
 
+    /// The wave of wavelength L (a periodic flume's length over the number of waves in it),
+    /// depth and height: the period found by the secant method on ln L(ln T), starting from
+    /// linear dispersion ω² = g k tanh kD (L grows with T, as T² in deep and T in shallow
+    /// water, so ln L is nearly linear in ln T and a few iterations reach 1e-11).
+    pub fn solve_for_wavelength(wavelength: f64, depth: f64, height: f64, g: f64, n: usize) -> Result<StreamWave, StreamError> {
+        let k = 2.0 * PI / wavelength;
+        let t0 = 2.0 * PI / (g * k * (k * depth).tanh()).sqrt();
+        let fail = |period: f64, residual: f64| StreamError::NoConvergence { period, height, depth, residual, ratio: height / depth };
+        let miss = |t: f64| -> Result<(f64, StreamWave), StreamError> {
+            let w = StreamWave::solve(t, depth, height, g, n)?;
+            Ok(((w.wavelength() / wavelength).ln(), w))
+        };
+        let (mut a, mut b) = (t0.ln(), (1.02 * t0).ln());
+        let (mut fa, _) = miss(a.exp())?;
+        let (mut fb, mut wb) = miss(b.exp())?;
+        for _ in 0..40 {
+            // the Newton solve itself fixes k to about 1e-12
+            if fb.abs() < 1e-11 {
+                return Ok(wb);
+            }
+            let slope = (fb - fa) / (b - a);
+            if !(slope > 0.0) {
+                break;
+            }
+            (a, fa) = (b, fb);
+            b -= fb / slope;
+            (fb, wb) = miss(b.exp())?;
+        }
+        Err(fail(b.exp(), fb.abs()))
+    }
+
     /// Wavelength L = 2π/k (m).
     pub fn wavelength(&self) -> f64 {
         2.0 * PI / self.k
@@ -331,6 +362,21 @@ mod tests {
             // and a crest sharper than the trough (second harmonic in phase with the first)
             assert!(w.e[2] > 0.0);
         }
+    }
+
+    /// Given the wavelength, the period is the one whose wave has it: case 2's wave found
+    /// back from its own wavelength, and a linear wave's period from ω² = g k tanh kD.
+    #[test]
+    fn the_period_of_a_given_wavelength() {
+        let a = StreamWave::solve(2.7, 0.2, 0.0758, G, 24).unwrap();
+        let b = StreamWave::solve_for_wavelength(a.wavelength(), 0.2, 0.0758, G, 24).unwrap();
+        assert!((b.period / 2.7 - 1.0).abs() < 1e-10 && (b.wavelength() / a.wavelength() - 1.0).abs() < 1e-11, "{}", b.period);
+        let (l, d) = (std::f64::consts::PI, 0.5);
+        let w = StreamWave::solve_for_wavelength(l, d, 1e-5, G, 16).unwrap();
+        let k = 2.0 * PI / l;
+        let linear = 2.0 * PI / (G * k * (k * d).tanh()).sqrt();
+        assert!((w.period / linear - 1.0).abs() < 1e-6, "{} vs {linear}", w.period);
+        assert!(StreamWave::solve_for_wavelength(l, d, 0.45, G, 24).is_err(), "H/h = 0.9 is beyond breaking");
     }
 
     /// The steep shallow-water wave of Table 8.2 case 2 is resolved: 24 and 32 modes agree.

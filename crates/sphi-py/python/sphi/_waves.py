@@ -6,7 +6,7 @@ from ._sphi import stream_wave as _stream_wave
 
 
 class StreamWave:
-    """A steady periodic wave of period T and height H on still depth h0 (Fourier
+    """A steady periodic wave of period T (or wavelength L) and height H on still depth h0 (Fourier
     approximation, docs/THEORY.md "Stream-function wavemaker"), as the stream-function
     piston makes it.
 
@@ -24,9 +24,11 @@ class StreamWave:
     0.0
     """
 
-    def __init__(self, period, depth, height, g=9.81, modes=24):
-        d = _stream_wave(float(period), float(depth), float(height), float(g), int(modes))
-        self.period, self.depth, self.height, self.g = float(period), float(depth), float(height), float(g)
+    def __init__(self, period, depth, height, g=9.81, modes=24, wavelength=None):
+        period = None if period is None else float(period)
+        wavelength = None if wavelength is None else float(wavelength)
+        d = _stream_wave(period, float(depth), float(height), float(g), int(modes), wavelength)
+        self.depth, self.height, self.g = float(depth), float(height), float(g)
         # the series itself is evaluated by sphi-core (the piston's own implementation)
         self._series = d.pop("series")
         for key, value in d.items():
@@ -70,7 +72,15 @@ class StreamWave:
         return f"StreamWave(T={self.period}, h0={self.depth}, H={self.height}: L={self.wavelength:.4f} m, c={self.celerity:.4f} m/s, S={self.stroke:.4f} m)"
 
 
-def stream_wave(period, depth, height, g=9.81, modes=24):
-    """The :class:`StreamWave` of period T (s), still depth h0 (m) and height H (m).
-    Raises ``ValueError`` for bad arguments or a height above the breaking limit."""
-    return StreamWave(period, depth, height, g, modes)
+def stream_wave(period, depth, height, g=9.81, modes=24, wavelength=None):
+    """The :class:`StreamWave` of period T (s), still depth h0 (m) and height H (m); with
+    ``period=None`` and ``wavelength=L`` the wave of that length (a periodic box's, as
+    ``initial.field = "stream-wave"`` sets it up). Raises ``ValueError`` for bad arguments
+    or a height above the breaking limit.
+
+    >>> import sphi
+    >>> w = sphi.stream_wave(None, 0.5, 0.1, wavelength=3.14159)
+    >>> round(w.period, 4), round(w.wavelength, 5)
+    (1.6172, 3.14159)
+    """
+    return StreamWave(period, depth, height, g, modes, wavelength)
