@@ -131,8 +131,11 @@ pub(crate) fn apply_field(p: &mut crate::particles::Particles<2>, field: crate::
             // the highest lattice row must reach the crest's, or the wave would be cut
             let top = fluid.iter().map(|&i| p.pos[i][1]).fold(f64::NEG_INFINITY, f64::max) + 0.5 * dx;
             if top < crest - 0.5 * dx {
+                // the block that reaches highest (its line), or the flume's depth
+                let highest = (0..case.fluid.len()).max_by(|&a, &b| case.fluid[a].max[1].total_cmp(&case.fluid[b].max[1]));
+                let key = highest.map_or("flume.depth".to_string(), |b| format!("fluid[{b}].max"));
                 return Err(CaseError::Invalid {
-                    key: "fluid".into(),
+                    key,
                     msg: format!("the fluid reaches y = {top:.4} m, below the wave's crest at {crest:.4} m: the wave would be cut"),
                 });
             }
