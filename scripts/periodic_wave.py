@@ -53,6 +53,35 @@ def wave_energy(wave, rho, n=400):
     return ke, pe
 
 
+def internal_energy(run, case):
+    """Σ m ∫_{ρ0}^{ρ} p/ρ² dρ over the fluid at each snapshot (Tait, or the linear closure
+    p = c²(ρ − ρ0)); (None, None) for other closures or without h5py."""
+    try:
+        import h5py
+    except ImportError:
+        return None, None
+    ph = case.get("physics", {})
+    rho0, c = ph.get("rho0", 1000.0), ph["c"]
+    model = case.get("pressure", {}).get("model", "tait")
+    gamma = ph.get("gamma", 7.0)
+    ts, es = [], []
+    with h5py.File(Path(run) / "particles.h5", "r") as f:
+        for name in sorted(f):
+            g = f[name]
+            fluid = np.asarray(g["kind"]) == 0
+            rho, m = np.asarray(g["density"])[fluid], np.asarray(g["mass"])[fluid]
+            if model == "tait":
+                b, r = rho0 * c * c / gamma, rho / rho0
+                e = b * ((r ** (gamma - 1) - 1) / ((gamma - 1) * rho0) + (1 / rho - 1 / rho0))
+            elif model == "linear":
+                e = c * c * (np.log(rho / rho0) + rho0 / rho - 1)
+            else:
+                return None, None
+            ts.append(float(g.attrs["time"]))
+            es.append(float(np.sum(m * e)))
+    return np.array(ts), np.array(es)
+
+
 def crest_times(t, eta, period):
     """Passage time of each crest: per whole period after the first crest, the highest sample
     and a parabola through it and its neighbours."""
@@ -122,6 +151,13 @@ def report(run):
     ew = ke_w + pe_w
     res["wave_energy"] = ew
     res["energy_change"] = [{"t": float(te[np.argmin(np.abs(te - n * period))]), "change": float((total[np.argmin(np.abs(te - n * period))] - total[0]) / ew)} for n in range(periods + 1)]
+    # with the fluid's internal (compression) energy: the total PE is ~100 E_w, so a strain
+    # of 1e-4 moves 1% of E_w between PE and the equation of state's elastic energy
+    ti, ei = internal_energy(run, case)
+    if ti is not None:
+        tot_i = np.interp(ti, te, total) + ei
+        marks = [int(np.argmin(np.abs(ti - n * period))) for n in range(periods + 1)]
+        res["energy_change_with_internal"] = [{"t": float(ti[k]), "change": float((tot_i[k] - tot_i[0]) / ew)} for k in marks]
     if periods:
         first = [v["per_period"][0]["crest"] for v in res["gauges"].values()]
         last = [v["per_period"][-1]["crest"] for v in res["gauges"].values()]
@@ -153,7 +189,9 @@ def main():
                   + " ".join(f"{p['crest']:.3f}" for p in gv["per_period"]) + "; height / H " + " ".join(f"{p['height']:.3f}" for p in gv["per_period"]))
         if "measured_period" in res:
             print(f"  phase speed: T_m {res['measured_period']:.5f} s, c_m / c − 1 = {res['phase_speed_error']:+.4%}")
-        print("  energy change / E_w (E_w = %.3f J/m): " % res["wave_energy"] + " ".join(f"{c['change']:+.3f}" for c in res["energy_change"]))
+        print("  energy change / E_w (E_w = %.3f J/m), KE + PE: " % res["wave_energy"] + " ".join(f"{c['change']:+.3f}" for c in res["energy_change"]))
+        if "energy_change_with_internal" in res:
+            print("  … + internal energy (at the snapshots nearest each period): " + " ".join(f"{c['change']:+.3f}" for c in res["energy_change_with_internal"]))
         if "crest_loss" in res:
             print(f"  crest / design, mean of the gauges: first period {res['crest_first_period']:.3f}, last {res['crest_last_period']:.3f}: "
                   f"loss {res['crest_loss']:.1%} of the first period's")
