@@ -11,7 +11,9 @@ from each gauge's record η(t):
   every gauge once);
 * the phase speed: each crest's passage time (a parabola through the three highest samples),
   the mean interval between successive passages at a gauge is the measured period T_m, and
-  c_m = L/T_m against the solution's c (the crests of all gauges, least squares);
+  c_m = L/T_m against the solution's c (the crests of all gauges, least squares); and
+  against the celerity of the steady wave with each period's measured height (the mean of
+  L/c(H_n) over the periods), since a wave that has lost height should be slower;
 * the energy: E = KE + PE of energy.csv (the fluid's), its change from t = 0 against the
   wave's energy E_w = KE + PE above still water of the solution, ρ ∫∫ ½|u|² + ρ g ∫ ½(η − h0)²
   per metre of crest (so −0.1 means the numerics took a tenth of the wave's energy).
@@ -147,6 +149,14 @@ def report(run):
         sol = np.linalg.lstsq(np.array(rows), np.array(rhs), rcond=None)[0]
         res["measured_period"] = float(sol[0])
         res["phase_speed_error"] = float(period / sol[0] - 1.0)
+        # against the steady wave of each period's measured height (mean of the gauges'):
+        # a lower wave is slower (amplitude dispersion: c falls 1.4% from H/h0 = 0.4 to
+        # 0.24), so a wave that loses height while keeping the design's speed is fast
+        if periods:
+            g = -case["physics"]["gravity"][1]
+            hs = [np.mean([v["per_period"][n]["height"] for v in res["gauges"].values()]) * height for n in range(periods)]
+            expected = np.mean([wave.wavelength / sphi.stream_wave(None, wave.depth, hp, g=g, wavelength=wave.wavelength).celerity for hp in hs])
+            res["phase_speed_error_vs_height"] = float(expected / sol[0] - 1.0)
     e = r.energy
     te = np.asarray(e["time"])
     total = np.asarray(e["kinetic"]) + np.asarray(e["potential"])
@@ -191,7 +201,8 @@ def main():
             print(f"  {name} (x = {gv['x']}): rms vs design in period 1 {gv['rms_first_period']:.3f} H; crest / design per period "
                   + " ".join(f"{p['crest']:.3f}" for p in gv["per_period"]) + "; height / H " + " ".join(f"{p['height']:.3f}" for p in gv["per_period"]))
         if "measured_period" in res:
-            print(f"  phase speed: T_m {res['measured_period']:.5f} s, c_m / c − 1 = {res['phase_speed_error']:+.4%}")
+            print(f"  phase speed: T_m {res['measured_period']:.5f} s, c_m / c − 1 = {res['phase_speed_error']:+.4%}"
+                  + (f"; against the steady wave of each period's measured height {res['phase_speed_error_vs_height']:+.4%}" if "phase_speed_error_vs_height" in res else ""))
         print("  energy change / E_w (E_w = %.3f J/m), KE + PE: " % res["wave_energy"] + " ".join(f"{c['change']:+.3f}" for c in res["energy_change"]))
         if "energy_change_with_internal" in res:
             print("  … + internal energy (at the snapshots nearest each period): " + " ".join(f"{c['change']:+.3f}" for c in res["energy_change_with_internal"]))

@@ -9,6 +9,12 @@
 //! on average. (The completeness rule, threshold 0.95, shifts the second row 0.36 Δx and
 //! the third and fourth 0.12 Δx towards the face in the same test — the fluid under a
 //! surface packs up against it, which in a flow lifts the surface; the test prints both.)
+//!
+//! The volume relaxation (`sph.shifting_volume_relaxation`): a lattice layer whose densities
+//! are 4% high (its volumes m/ρ smaller than the space the particles occupy: C = 0.96, as
+//! a shifted wave's bulk drifts) relaxes the particles with a full support to C = 1 (within 1e-3), where
+//! in the middle ρ is the summation density Σ_j m_j w_ij, and leaves the densities of
+//! the particles with a face particle in their support alone.
 
 use sphi_core::case::ShiftingFreeSurface;
 use sphi_core::particles::Vector;
@@ -24,9 +30,13 @@ const DX: f64 = 0.01;
 
 /// The layer with Wendland C2 at N_n neighbours, each particle moved by up to ±jitter Δx.
 fn layer(nn: f64, jitter: f64) -> (World<2>, f64) {
+    layer_of(NY, nn, jitter)
+}
+
+fn layer_of(rows: usize, nn: f64, jitter: f64) -> (World<2>, f64) {
     let h = smoothing_length(nn, DX);
     let case = quiet_case(DX, 10.0);
-    let mut w = periodic_box(NX, NY, DX, &case, h, table(&KernelSpec::WendlandC2, 2, 0).unwrap(), [true, false]);
+    let mut w = periodic_box(NX, rows, DX, &case, h, table(&KernelSpec::WendlandC2, 2, 0).unwrap(), [true, false]);
     let mut rng = SplitMix(7);
     for x in w.state.particles.pos.iter_mut() {
         x[0] += jitter * DX * rng.next_f64();
@@ -107,7 +117,7 @@ fn shifted(model: ShiftingFreeSurface) -> (f64, f64, f64) {
     for v in w.state.particles.vel.iter_mut() {
         *v = Vector::<2>::new(1.0, 0.0);
     }
-    let s = Shifting { coefficient: 2.0, surface: 0.95, delta_plus: model == ShiftingFreeSurface::DeltaPlus, global_velocity: false, h, dx: DX };
+    let s = Shifting { coefficient: 2.0, surface: 0.95, delta_plus: model == ShiftingFreeSurface::DeltaPlus, global_velocity: false, volume_relaxation: 0.0, h, dx: DX };
     let mut work = ShiftWork::default();
     let dt = 0.1 * h; // U = 1 m/s: a tenth of h per step
     for _ in 0..300 {
@@ -134,4 +144,44 @@ fn delta_plus_shifting_keeps_the_faces_in_place() {
     shifted(ShiftingFreeSurface::Completeness); // for the comparison it prints
     assert!(moved < 0.02, "the face or a row under it moved by {moved} Δx across the surface");
     assert!(s1 < 0.5 * s0, "the interior was not regularised: spread of C {s0} -> {s1}");
+}
+
+#[test]
+fn volume_relaxation_brings_the_bulk_to_the_volumes_its_spacing_implies() {
+    const ROWS: usize = 24;
+    let (mut w, h) = layer_of(ROWS, 40.0, 0.0);
+    // densities 4% high: volumes m/ρ 4% smaller than the lattice's cells, C = 0.96 C_lattice
+    let excess = 1.04;
+    for r in w.state.particles.rho.iter_mut() {
+        *r *= excess;
+    }
+    let rho0: Vec<f64> = w.state.particles.rho.clone();
+    let s = Shifting { coefficient: 2.0, surface: 0.95, delta_plus: true, global_velocity: false, volume_relaxation: 0.01, h, dx: DX };
+    let mut work = ShiftWork::default();
+    // u = 0: nothing moves, only the volumes relax
+    for _ in 0..3000 {
+        let rates = w.rates.continuity.clone();
+        s.shift(&mut w.state.particles, &w.neighbours, &w.periodic, &w.table, &rates, &mut work, 1e-3);
+    }
+    let p = &w.state.particles;
+    let inv_hd = 1.0 / (h * h);
+    let w0 = w.table.eval(0.0).w * inv_hd;
+    let sum = |i: usize, f: &dyn Fn(usize) -> f64| w0 * f(i) + w.neighbours.of(i).iter().map(|&j| w.table.eval(w.periodic.displacement(&p.pos[i], &p.pos[j as usize]).norm() / h).w * inv_hd * f(j as usize)).sum::<f64>();
+    // the supports reach 3.56 Δx: rows 0–3 and 20–23 have a face particle in theirs
+    let band = |i: usize| row(i) < 4 || row(i) >= ROWS - 4;
+    let (mut c_worst, mut rho_worst) = (0.0f64, 0.0f64);
+    for i in (0..p.len()).filter(|&i| !band(i)) {
+        c_worst = c_worst.max((sum(i, &|j| p.mass[j] / p.rho[j]) - 1.0).abs());
+        if (8..16).contains(&row(i)) {
+            rho_worst = rho_worst.max((p.rho[i] / sum(i, &|j| p.mass[j]) - 1.0).abs());
+        }
+    }
+    println!("full supports: largest |C − 1| {c_worst:.1e}; rows 8–15: largest |ρ/Σ m w − 1| {rho_worst:.1e}");
+    // from |C − 1| = 0.04 (the grid-scale modes near the band relax at the rate of the
+    // kernel's small high-wavenumber transform, so not to round-off in 3000 steps)
+    assert!(c_worst < 1e-3, "the relaxation did not bring C to 1: |C − 1| up to {c_worst}");
+    assert!(rho_worst < 2e-3, "the bulk's density is not its summation density: {rho_worst}");
+    for i in (0..p.len()).filter(|&i| band(i)) {
+        assert_eq!(p.rho[i], rho0[i], "particle {i} (row {}) has a face particle in its support and must keep its density", row(i));
+    }
 }

@@ -143,6 +143,11 @@ pub struct Sph {
     /// how the particles shifted along the surface only are found
     #[serde(default)]
     pub shifting_free_surface: ShiftingFreeSurface,
+    /// κ: with δ+ shifting, the density of a particle with a full support is relaxed by
+    /// ρ ← ρ (1 + κ (C − 1)) at each shift, so that its volume m/ρ follows its spacing
+    /// (0 = off)
+    #[serde(default)]
+    pub shifting_volume_relaxation: f64,
 }
 
 fn d_skin() -> f64 {
@@ -176,6 +181,7 @@ impl Default for Sph {
             shifting_velocity: ShiftingVelocity::Local,
             shifting_surface: d_shift_surface(),
             shifting_free_surface: ShiftingFreeSurface::Completeness,
+            shifting_volume_relaxation: 0.0,
         }
     }
 }
@@ -220,6 +226,16 @@ impl Sph {
             return Err(invalid("sph.shifting", format!("{} is far above the usual 1–5", s.shifting)));
         }
         nonneg("sph.shifting_surface", s.shifting_surface)?;
+        nonneg("sph.shifting_volume_relaxation", s.shifting_volume_relaxation)?;
+        if s.shifting_volume_relaxation > 1.0 {
+            return Err(invalid("sph.shifting_volume_relaxation", format!("must be in [0, 1] (a fraction per step; 0.01 is measured, 0.05 unstable), got {}", s.shifting_volume_relaxation)));
+        }
+        if s.shifting_volume_relaxation > 0.0 && (s.shifting == 0.0 || s.shifting_free_surface != ShiftingFreeSurface::DeltaPlus) {
+            return Err(invalid("sph.shifting_volume_relaxation", "needs sph.shifting > 0 and sph.shifting_free_surface = \"delta-plus\" (its free surface says which supports are full)"));
+        }
+        if s.shifting_volume_relaxation > 0.0 && case.pressure.model == crate::case::PressureModel::Equation {
+            return Err(invalid("sph.shifting_volume_relaxation", "acts through the equation of state (p from ρ); with pressure.model = \"equation\" p is evolved apart from ρ and would not see it: use \"tait\" or \"linear\""));
+        }
         nonneg("sph.neighbour_skin", s.neighbour_skin)?;
         if s.neighbour_skin > 1.0 {
             return Err(invalid("sph.neighbour_skin", format!("must be in [0, 1] (a fraction of the support radius), got {}", s.neighbour_skin)));

@@ -122,6 +122,7 @@ impl<const D: usize> Scheme<D> {
                 surface: s.shifting_surface,
                 delta_plus: s.shifting_free_surface == ShiftingFreeSurface::DeltaPlus,
                 global_velocity: s.shifting_velocity == ShiftingVelocity::Max,
+                volume_relaxation: s.shifting_volume_relaxation,
                 h,
                 dx,
             }),

@@ -16,6 +16,14 @@
 //! particles' own (a kernel-weighted mean of them for the particles below): the
 //! completeness rule lets the particles just under its threshold shift outwards, towards
 //! the thinned layer above them, and that lifts the surface (docs/THEORY.md).
+//!
+//! A shift moves a particle but not its volume dΩ = m/ρ: the continuity equation sees only
+//! u, so the arrangement can drift away from the volumes that should tile it (a shifted
+//! wave's bulk spreads 4% in ten periods with C = Σ w dΩ at 0.96 and ρ unchanged). With
+//! `volume_relaxation` κ > 0 (δ+ only) each particle whose support is full — neither it nor
+//! a neighbour at the free surface — has its density relaxed towards the one its spacing
+//! implies, ρ_i ← ρ_i (1 + κ (C_i − 1)), whose fixed point C_i = 1 is the summation density
+//! Σ m_j w_ij where ρ is uniform.
 
 use super::free_surface::{self, SurfacePoint};
 use crate::filters::kernel_table::KernelTable;
@@ -36,6 +44,9 @@ pub struct Shifting {
     pub delta_plus: bool,
     /// U = the largest |u| of the fluid instead of each particle's |u_i|
     pub global_velocity: bool,
+    /// κ: the fraction of C − 1 by which a full-support particle's density is relaxed per
+    /// shift (0 = off; δ+ only)
+    pub volume_relaxation: f64,
     /// smoothing length h (m)
     pub h: f64,
     /// initial spacing Δx (m): the tensile weight's reference distance
@@ -110,6 +121,7 @@ impl Shifting {
             let mut grad_rho = Vector::<D>::zeros();
             // δ+-SPH: the normals of the surface particles in the support, kernel-weighted
             let mut n_near = Vector::<D>::zeros();
+            let mut near_surface = false;
             for &j in nl.of(i) {
                 let j = j as usize;
                 if pt.dry[j] {
@@ -130,6 +142,7 @@ impl Shifting {
                 grad_rho += gw * ((pt.rho[j] - pt.rho[i]) * vol);
                 if self.delta_plus && surf[j].surface {
                     n_near += surf[j].normal * kv.w;
+                    near_surface = true;
                 }
             }
             if c < 0.5 {
@@ -139,10 +152,10 @@ impl Shifting {
             if self.delta_plus {
                 // at the surface or near it: keep the part along the surface
                 let n = if surf[i].surface { surf[i].normal } else { n_near.try_normalize(0.0).unwrap_or(n_near) };
-                if surf[i].surface || n_near != Vector::<D>::zeros() {
+                if surf[i].surface || near_surface {
                     dr -= n * n.dot(&dr);
                     if n == Vector::<D>::zeros() {
-                        dr = Vector::<D>::zeros(); // a surface particle without a normal
+                        dr = Vector::<D>::zeros(); // no normal (a lone particle, or normals that cancel)
                     }
                 }
             } else if c < self.surface {
@@ -152,7 +165,12 @@ impl Shifting {
                     dr -= grad_c * (dr.dot(&grad_c) / g2);
                 }
             }
-            *s = Shift { dr, du: rates[i].grad_u * dr, dp: grad_p.dot(&dr), drho: grad_rho.dot(&dr) };
+            let mut drho = grad_rho.dot(&dr);
+            if self.delta_plus && !surf[i].surface && !near_surface {
+                // a full support: the volume follows the space the particle occupies
+                drho += self.volume_relaxation * pt.rho[i] * (c - 1.0);
+            }
+            *s = Shift { dr, du: rates[i].grad_u * dr, dp: grad_p.dot(&dr), drho };
         });
         for (i, s) in shifts.iter().enumerate() {
             if !p.kind[i].is_fluid() {
