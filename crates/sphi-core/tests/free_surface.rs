@@ -12,9 +12,9 @@
 //!
 //! The volume relaxation (`sph.shifting_volume_relaxation`): a lattice layer whose densities
 //! are 4% high (its volumes m/ρ smaller than the space the particles occupy: C = 0.96, as
-//! a shifted wave's bulk drifts) relaxes the particles with a full support to C = 1 (within 1e-3), where
-//! in the middle ρ is the summation density Σ_j m_j w_ij, and leaves the densities of
-//! the particles with a face particle in their support alone.
+//! a shifted wave's bulk drifts) relaxes the particles with a full support back to the
+//! lattice's completeness (within 1e-3) and, in the middle, to the lattice's densities,
+//! and leaves the densities of the particles with a face particle in their support alone.
 
 use sphi_core::case::ShiftingFreeSurface;
 use sphi_core::particles::Vector;
@@ -147,13 +147,14 @@ fn delta_plus_shifting_keeps_the_faces_in_place() {
 }
 
 #[test]
-fn volume_relaxation_brings_the_bulk_to_the_volumes_its_spacing_implies() {
+fn volume_relaxation_brings_the_bulk_back_to_the_lattice_volumes() {
     const ROWS: usize = 24;
     let (mut w, h) = layer_of(ROWS, 40.0, 0.0);
-    // densities 4% high: volumes m/ρ 4% smaller than the lattice's cells, C = 0.96 C_lattice
-    let excess = 1.04;
+    let c_lattice = w.table.lattice_completeness::<2>(h / DX);
+    // densities 4% high: volumes m/ρ 4% smaller than the lattice's cells
+    let rho_lattice: Vec<f64> = w.state.particles.rho.clone();
     for r in w.state.particles.rho.iter_mut() {
-        *r *= excess;
+        *r *= 1.04;
     }
     let rho0: Vec<f64> = w.state.particles.rho.clone();
     let s = Shifting { coefficient: 2.0, surface: 0.95, delta_plus: true, global_velocity: false, volume_relaxation: 0.01, h, dx: DX };
@@ -166,22 +167,33 @@ fn volume_relaxation_brings_the_bulk_to_the_volumes_its_spacing_implies() {
     let p = &w.state.particles;
     let inv_hd = 1.0 / (h * h);
     let w0 = w.table.eval(0.0).w * inv_hd;
-    let sum = |i: usize, f: &dyn Fn(usize) -> f64| w0 * f(i) + w.neighbours.of(i).iter().map(|&j| w.table.eval(w.periodic.displacement(&p.pos[i], &p.pos[j as usize]).norm() / h).w * inv_hd * f(j as usize)).sum::<f64>();
+    let completeness = |i: usize| w0 * p.mass[i] / p.rho[i] + w.neighbours.of(i).iter().map(|&j| w.table.eval(w.periodic.displacement(&p.pos[i], &p.pos[j as usize]).norm() / h).w * inv_hd * p.mass[j as usize] / p.rho[j as usize]).sum::<f64>();
     // the supports reach 3.56 Δx: rows 0–3 and 20–23 have a face particle in theirs
     let band = |i: usize| row(i) < 4 || row(i) >= ROWS - 4;
     let (mut c_worst, mut rho_worst) = (0.0f64, 0.0f64);
     for i in (0..p.len()).filter(|&i| !band(i)) {
-        c_worst = c_worst.max((sum(i, &|j| p.mass[j] / p.rho[j]) - 1.0).abs());
+        c_worst = c_worst.max((completeness(i) / c_lattice - 1.0).abs());
         if (8..16).contains(&row(i)) {
-            rho_worst = rho_worst.max((p.rho[i] / sum(i, &|j| p.mass[j]) - 1.0).abs());
+            rho_worst = rho_worst.max((p.rho[i] / rho_lattice[i] - 1.0).abs());
         }
     }
-    println!("full supports: largest |C − 1| {c_worst:.1e}; rows 8–15: largest |ρ/Σ m w − 1| {rho_worst:.1e}");
-    // from |C − 1| = 0.04 (the grid-scale modes near the band relax at the rate of the
-    // kernel's small high-wavenumber transform, so not to round-off in 3000 steps)
-    assert!(c_worst < 1e-3, "the relaxation did not bring C to 1: |C − 1| up to {c_worst}");
-    assert!(rho_worst < 2e-3, "the bulk's density is not its summation density: {rho_worst}");
+    println!("C_lattice {c_lattice:.5}; full supports: largest |C/C_lattice − 1| {c_worst:.1e}; rows 8–15: largest |ρ/ρ_lattice − 1| {rho_worst:.1e}");
+    // from 0.04 (the grid-scale modes near the band relax at the rate of the kernel's small
+    // high-wavenumber transform, so not to round-off in 3000 steps)
+    assert!(c_worst < 1e-3, "the relaxation did not bring C to the lattice's: |C/C_lattice − 1| up to {c_worst}");
+    assert!(rho_worst < 2e-3, "the bulk did not return to the lattice's density: {rho_worst}");
     for i in (0..p.len()).filter(|&i| band(i)) {
         assert_eq!(p.rho[i], rho0[i], "particle {i} (row {}) has a face particle in its support and must keep its density", row(i));
     }
+}
+
+#[test]
+fn the_lattice_completeness_is_one_but_for_aliasing() {
+    let t = table(&KernelSpec::WendlandC2, 2, 0).unwrap();
+    // N_n = 40 (h = 1.78 Δx): the periodic wave's interior reads 1.0022 at t = 0 (a kd-tree
+    // sum over the snapshot, scipy); wide kernels approach the continuum's 1
+    let c40 = t.lattice_completeness::<2>(smoothing_length(40.0, 1.0));
+    println!("C_lattice at N_n 40: {c40:.5}");
+    assert!((c40 - 1.0022).abs() < 2e-4, "{c40}");
+    assert!((t.lattice_completeness::<2>(4.0) - 1.0).abs() < 1e-4);
 }

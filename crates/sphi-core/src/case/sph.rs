@@ -144,7 +144,7 @@ pub struct Sph {
     #[serde(default)]
     pub shifting_free_surface: ShiftingFreeSurface,
     /// κ: with δ+ shifting, the density of a particle with a full support is relaxed by
-    /// ρ ← ρ (1 + κ (C − 1)) at each shift, so that its volume m/ρ follows its spacing
+    /// ρ ← ρ (1 + κ (C/C_lattice − 1)) at each shift, so that its volume m/ρ follows its spacing
     /// (0 = off)
     #[serde(default)]
     pub shifting_volume_relaxation: f64,

@@ -94,6 +94,27 @@ impl KernelTable {
         (bw, bphi)
     }
 
+    /// The completeness Σ_j w(|r_j|/h) dΩ of a particle on the D-dimensional square lattice
+    /// of spacing Δx = h/`h_over_dx` (self included, dΩ = Δx^D): 1 in the continuum, the
+    /// lattice's aliasing error otherwise (1.0022 for Wendland C2 at N_n = 40 in 2D).
+    pub fn lattice_completeness<const D: usize>(&self, h_over_dx: f64) -> f64 {
+        let h = h_over_dx; // in units of Δx
+        let reach = (self.support * h).ceil() as i64 + 1;
+        let side = (2 * reach + 1) as usize;
+        let mut sum = 0.0;
+        for k in 0..side.pow(D as u32) {
+            // the lattice point of index k, each coordinate in −reach..=reach
+            let (mut rest, mut r2) = (k, 0.0);
+            for _ in 0..D {
+                let x = (rest % side) as f64 - reach as f64;
+                rest /= side;
+                r2 += x * x;
+            }
+            sum += self.eval(r2.sqrt() / h).w;
+        }
+        sum / h.powi(D as i32)
+    }
+
     /// Divide the tabulated ∇w by `bw` and ∇φ_n by `bphi` (the lattice correction: the
     /// discrete gradients become exact for linear fields on the initial lattice).
     pub fn renormalise(&mut self, bw: f64, bphi: f64) {

@@ -22,8 +22,10 @@
 //! wave's bulk spreads 4% in ten periods with C = Σ w dΩ at 0.96 and ρ unchanged). With
 //! `volume_relaxation` κ > 0 (δ+ only) each particle whose support is full — neither it nor
 //! a neighbour at the free surface — has its density relaxed towards the one its spacing
-//! implies, ρ_i ← ρ_i (1 + κ (C_i − 1)), whose fixed point C_i = 1 is the summation density
-//! Σ m_j w_ij where ρ is uniform.
+//! implies, ρ_i ← ρ_i (1 + κ (C_i/C_lattice − 1)), whose fixed point is the completeness of
+//! the initial lattice (C_lattice: 1 but for the lattice sum's aliasing), i.e. the
+//! summation density Σ m_j w_ij / C_lattice where ρ is uniform; the initial state of a
+//! case is then at rest under it.
 
 use super::free_surface::{self, SurfacePoint};
 use crate::filters::kernel_table::KernelTable;
@@ -44,7 +46,7 @@ pub struct Shifting {
     pub delta_plus: bool,
     /// U = the largest |u| of the fluid instead of each particle's |u_i|
     pub global_velocity: bool,
-    /// κ: the fraction of C − 1 by which a full-support particle's density is relaxed per
+    /// κ: the fraction of C/C_lattice − 1 by which a full-support particle's density is relaxed per
     /// shift (0 = off; δ+ only)
     pub volume_relaxation: f64,
     /// smoothing length h (m)
@@ -104,6 +106,7 @@ impl Shifting {
         let w0 = table.eval(0.0).w * inv_hd;
         let pt = &*p;
         let w_dx = table.eval(self.dx / h).w;
+        let c_lattice = if self.volume_relaxation > 0.0 { table.lattice_completeness::<D>(h / self.dx) } else { 1.0 };
         let n = pt.len();
         // the fluid's largest |u| (a maximum: the same in any order)
         let umax = if self.global_velocity { (0..n).filter(|&i| pt.kind[i].is_fluid()).map(|i| pt.vel[i].norm()).fold(0.0, f64::max) } else { 0.0 };
@@ -168,7 +171,7 @@ impl Shifting {
             let mut drho = grad_rho.dot(&dr);
             if self.delta_plus && !surf[i].surface && !near_surface {
                 // a full support: the volume follows the space the particle occupies
-                drho += self.volume_relaxation * pt.rho[i] * (c - 1.0);
+                drho += self.volume_relaxation * pt.rho[i] * (c / c_lattice - 1.0);
             }
             *s = Shift { dr, du: rates[i].grad_u * dr, dp: grad_p.dot(&dr), drho };
         });
