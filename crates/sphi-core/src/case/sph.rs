@@ -127,6 +127,10 @@ pub struct Sph {
     /// divide ∇w and ∇φ_n by their moments on the initial lattice (linear fields exact)
     #[serde(default)]
     pub lattice_correction: bool,
+    /// correct D(u|φ) and ∇u per particle by the inverse of the operator's moment matrix
+    /// B_i on the current arrangement (linear velocities exact on any arrangement)
+    #[serde(default)]
+    pub gradient_correction: bool,
     /// particle shifting coefficient A of δr = −A h |u| Δt ∇C (Lind et al. 2012,
     /// Skillen et al. 2013); 0 = off, 2 is the usual value
     #[serde(default)]
@@ -177,6 +181,7 @@ impl Default for Sph {
             surface_fallback: 0.0,
             surface_fallback_pair: Default::default(),
             lattice_correction: false,
+            gradient_correction: false,
             shifting: 0.0,
             shifting_velocity: ShiftingVelocity::Local,
             shifting_surface: d_shift_surface(),

@@ -46,12 +46,18 @@ pub struct Packed<const D: usize> {
     pub kind: Kind,
     /// a dry boundary particle: left out of the sums, it only repels
     pub dry: bool,
+    /// a full support: the FIT's completeness Σ_j w_ij dΩ_j at least [`FULL_SUPPORT`] (always,
+    /// without the FIT, which does not sum it)
+    pub full: bool,
 }
+
+/// The completeness from which a particle's support counts as full (not at a free surface).
+pub const FULL_SUPPORT: f64 = 0.8;
 
 impl<const D: usize> Default for Packed<D> {
     fn default() -> Self {
         let z = Vector::<D>::zeros();
-        Packed { pos: z, vel: z, vel_s: z, rho: 0.0, rho_s: 0.0, p: 0.0, p_s: 0.0, vol: 0.0, mass: 0.0, p_rho: 0.0, theta: 1.0, kind: Kind::Fluid, dry: false }
+        Packed { pos: z, vel: z, vel_s: z, rho: 0.0, rho_s: 0.0, p: 0.0, p_s: 0.0, vol: 0.0, mass: 0.0, p_rho: 0.0, theta: 1.0, kind: Kind::Fluid, dry: false, full: true }
     }
 }
 
@@ -80,6 +86,7 @@ pub fn pack<const D: usize>(
             theta: theta(pt.completeness[i]),
             kind: pt.kind[i],
             dry: pt.dry[i],
+            full: pt.completeness[i] >= FULL_SUPPORT,
         };
     });
 }

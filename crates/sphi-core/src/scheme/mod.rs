@@ -100,7 +100,7 @@ impl<const D: usize> Scheme<D> {
             c,
             closure,
             fit: s.fit,
-            divergence: VelocityDivergence { neighbour: s.divergence },
+            divergence: VelocityDivergence { neighbour: s.divergence, correction: s.gradient_correction },
             density_diffusion: (pr.delta > 0.0).then_some(DensityDiffusion { delta: pr.delta, h, c, inv_c2: 1.0 / (c * c), hydro, gravity }),
             pressure_diffusion: (pr.model == PressureModel::Equation && pr.diffusion && ph.alpha > 0.0)
                 .then_some(PressureDiffusion { alpha: ph.alpha, heat_ratio: ph.heat_capacity_ratio, closure, hydro, gravity }),

@@ -1,0 +1,94 @@
+//! `sph.gradient_correction`: D(u|φ) (5.21) and ∇u divided by the moment matrix B_i of the
+//! current arrangement are exact for a linear velocity on any arrangement with a full
+//! support, where the uncorrected sums are off by B_i/(−ρ_i) − 1 (docs/THEORY.md,
+//! "Per-particle gradient correction"); at a truncated support (completeness below
+//! `passes::FULL_SUPPORT`) nothing changes.
+
+use sphi_core::case::Divergence;
+use sphi_core::particles::Vector;
+use sphi_core::setup::lattice::{periodic_box, quiet_case, smoothing_length, table, SplitMix};
+use sphi_core::world::World;
+use sphi_core::KernelSpec;
+
+const N: usize = 30;
+const DX: f64 = 0.01;
+
+/// u = A r with tr A = 0.1: a shear, a rotation and a dilatation.
+fn a() -> nalgebra::Matrix2<f64> {
+    nalgebra::Matrix2::new(0.3, -0.7, 1.1, -0.2)
+}
+
+/// A 30 × 30 patch (no walls, not periodic) of order `n`, the quintic spline at N_n = 21,
+/// every particle displaced by up to ±0.2 Δx, carrying u = A r.
+fn disordered(n: usize, fit: bool, correction: bool) -> World<2> {
+    let h = smoothing_length(21.0, DX);
+    let mut case = quiet_case(DX, 10.0);
+    case.sph.fit = fit;
+    case.sph.gradient_correction = correction;
+    // u_j in (5.21): with ũ_j the FIT's smoothing of a linear u on a disordered set adds the
+    // neighbours' first moments, which no correction of the gradient can remove
+    case.sph.divergence = Divergence::Defiltered;
+    let mut w = periodic_box(N, N, DX, &case, h, table(&KernelSpec::QuinticSpline, 2, n).unwrap(), [false, false]);
+    let mut rng = SplitMix(11);
+    for i in 0..w.state.particles.len() {
+        w.state.particles.pos[i] += Vector::<2>::new(rng.next_f64(), rng.next_f64()) * (0.2 * DX);
+        w.state.particles.vel[i] = a() * w.state.particles.pos[i];
+    }
+    w.evaluate();
+    w
+}
+
+/// Particles a support radius and a spacing from the patch's edge: a full support.
+fn interior(w: &World<2>) -> Vec<usize> {
+    let r = w.radius() + DX;
+    let l = N as f64 * DX;
+    (0..w.state.particles.len())
+        .filter(|&i| {
+            let x = w.state.particles.pos[i];
+            x[0] > r && x[0] < l - r && x[1] > r && x[1] < l - r
+        })
+        .collect()
+}
+
+/// The largest |D(u|φ) − tr A| over the interior, relative to |A|.
+fn divergence_error(w: &World<2>) -> f64 {
+    interior(w).iter().map(|&i| (w.rates.continuity[i].div_u - a().trace()).abs()).fold(0.0, f64::max) / a().norm()
+}
+
+#[test]
+fn corrected_divergence_is_exact_for_a_linear_velocity_on_a_disordered_arrangement() {
+    for n in [0, 1] {
+        let (raw, corrected) = (divergence_error(&disordered(n, true, false)), divergence_error(&disordered(n, true, true)));
+        eprintln!("n = {n}: max |D − tr A| / |A|: uncorrected {raw:.2e}, corrected {corrected:.2e}");
+        assert!(corrected < 1e-10, "n = {n}: corrected D off by {corrected:e} |A|");
+        assert!(raw > 1e-3, "n = {n}: the uncorrected D should see the disorder: {raw:e} |A|");
+    }
+}
+
+/// Without the FIT (ũ = u) ∇u of a linear u is exact too.
+#[test]
+fn corrected_velocity_gradient_is_exact_without_the_fit() {
+    for correction in [false, true] {
+        let w = disordered(0, false, correction);
+        let err = interior(&w).iter().map(|&i| (w.rates.continuity[i].grad_u - a()).norm()).fold(0.0, f64::max) / a().norm();
+        if correction {
+            assert!(err < 1e-10, "corrected ∇u off by {err:e} |A|");
+        } else {
+            assert!(err > 1e-3, "the uncorrected ∇u should see the disorder: {err:e} |A|");
+        }
+    }
+}
+
+/// Where the support is truncated (the patch's edge: completeness below FULL_SUPPORT) the
+/// correction is not applied: those particles' D is the uncorrected one, bit for bit.
+#[test]
+fn truncated_supports_are_left_uncorrected() {
+    let (raw, corrected) = (disordered(1, true, false), disordered(1, true, true));
+    let p = &corrected.state.particles;
+    let edge: Vec<usize> = (0..p.len()).filter(|&i| p.completeness[i] < sphi_core::passes::FULL_SUPPORT).collect();
+    assert!(edge.len() > 3 * N, "{} particles with a truncated support", edge.len()); // about the outer row
+    for &i in &edge {
+        assert_eq!(raw.rates.continuity[i].div_u, corrected.rates.continuity[i].div_u, "particle {i} at the edge");
+    }
+    assert!(interior(&corrected).iter().any(|&i| raw.rates.continuity[i].div_u != corrected.rates.continuity[i].div_u));
+}
