@@ -33,6 +33,7 @@ so an interrupted study continues where it stopped.
 """
 
 import argparse
+import hashlib
 import json
 import math
 import os
@@ -182,7 +183,9 @@ def keys_of(case, method, dx, level):
 def run(case, method, dx, level, d):
     keys = keys_of(case, method, dx, level)
     stamp = d / "accuracy_keys.json"
-    if (d / "summary.json").exists() and stamp.exists() and json.loads(stamp.read_text()) == keys:
+    # the keys and the case file's text: a run of an edited case is not reused
+    mark = {"keys": keys, "case_sha256": hashlib.sha256((ROOT / "cases" / CASES[case]["case"]).read_bytes()).hexdigest()}
+    if (d / "summary.json").exists() and stamp.exists() and json.loads(stamp.read_text()) == mark:
         s = json.loads((d / "summary.json").read_text())
         if s.get("status") != "running":
             return
@@ -195,7 +198,7 @@ def run(case, method, dx, level, d):
     if r.returncode != 0:  # a failed run is a result: its summary says how it ended
         print(f"   {case} {method} {dx:g}: exit {r.returncode}: {r.stderr.strip()[-300:]}", flush=True)
     if (d / "summary.json").exists():
-        stamp.write_text(json.dumps(keys))
+        stamp.write_text(json.dumps(mark))
 
 
 def measure(case, d):

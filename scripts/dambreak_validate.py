@@ -2,7 +2,7 @@
 cases/dambreak.toml once per method (only the method keys change), then writes the table of
 docs/VALIDATION.md ("Dam break") and PNG plots into docs/figures/.
 
-    python3 scripts/dambreak_validate.py [--spacing DX] [--out runs/validate/dambreak] [--only M,M]
+    .venv/bin/python scripts/dambreak_validate.py [--spacing DX] [--out runs/validate/dambreak] [--only M,M]
 
 Methods (the `--set` keys each one changes from the case file):
 * wcsph      standard WCSPH: Tait EOS, Monaghan artificial viscosity, no density diffusion
@@ -17,6 +17,9 @@ Methods (the `--set` keys each one changes from the case file):
 * sph-i-1-cons  sph-i-1 with the energy-conserving divergence (sph.divergence = "defiltered":
              u_j for ũ_j in (5.21), docs/THEORY.md)
 * sph-i-1-cons-verlet  sph-i-1-cons with the Verlet integrator
+* n0-shift, n1-shift  scripts/accuracy.py's methods of the same names: δ-SPH with δ+ shifting
+             (A = 2, volume relaxation 0.01), and SPH-i n = 1 (FIT, quintic spline, lattice
+             correction, motion with ũ, surface fallback) with the same shifting
 Plots need matplotlib (the .venv of scripts/test has it).
 """
 
@@ -29,6 +32,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import dambreak_report  # noqa: E402
+from accuracy import CASES as ACCURACY_CASES  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 SPHI_I = ["pressure.model=equation", "sph.kernel=quintic-spline", "sph.neighbours=19", "sph.lattice_correction=true",
@@ -43,6 +47,8 @@ METHODS = {
     "sph-i-2": SPHI_I + ["sph.order=2"],
     "sph-i-1-cons": SPHI_I + ["sph.order=1", "sph.divergence=defiltered"],
     "sph-i-1-cons-verlet": SPHI_I + ["sph.order=1", "sph.divergence=defiltered", "time.integrator=verlet"],
+    "n0-shift": ACCURACY_CASES["dambreak"]["methods"]["n0-shift"],
+    "n1-shift": ACCURACY_CASES["dambreak"]["methods"]["n1-shift"],
 }
 INSTANTS = [0.425, 1.100, 1.550, 1.625]
 

@@ -33,8 +33,15 @@ CASE = ROOT / "cases" / "taylor_green.toml"
 
 # the keys each method changes from the shipped case
 METHODS = {
-    # the shipped method: WCSPH + δ-SPH + Morris viscosity + shifting at the largest |u|, Verlet
+    # the shipped method: WCSPH + δ-SPH + Morris viscosity + shifting at the largest |u| +
+    # the per-particle gradient correction of ∇·u, quintic spline N_n = 21, Verlet
     "delta-plus": [],
+    # the same without the gradient correction
+    "delta-plus-nogc": ["sph.gradient_correction=false"],
+    # the shipped method until 2026-12-21: Wendland C2 at N_n = 28, no gradient correction
+    "delta-plus-wc2": ["sph.kernel=wendland-c2", "sph.neighbours=28", "sph.gradient_correction=false"],
+    # SPH-i n = 1 (the FIT, motion with ũ, lattice correction) with the shipped method's parts
+    "sphi-1": ["sph.fit=true", "sph.order=1", "sph.lattice_correction=true", "sph.motion=smoothed"],
     # the same with the predictor–corrector (two evaluations per step; the shipped method
     # until 2026-12-18)
     "delta-plus-pc": ["time.integrator=predictor-corrector"],
