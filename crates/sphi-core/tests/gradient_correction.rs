@@ -6,7 +6,7 @@
 
 use sphi_core::case::Divergence;
 use sphi_core::particles::Vector;
-use sphi_core::setup::lattice::{periodic_box, quiet_case, smoothing_length, table, SplitMix};
+use sphi_core::setup::lattice::{inside, periodic_box, quiet_case, smoothing_length, table, SplitMix};
 use sphi_core::world::World;
 use sphi_core::KernelSpec;
 
@@ -40,14 +40,7 @@ fn disordered(n: usize, fit: bool, correction: bool) -> World<2> {
 
 /// Particles a support radius and a spacing from the patch's edge: a full support.
 fn interior(w: &World<2>) -> Vec<usize> {
-    let r = w.radius() + DX;
-    let l = N as f64 * DX;
-    (0..w.state.particles.len())
-        .filter(|&i| {
-            let x = w.state.particles.pos[i];
-            x[0] > r && x[0] < l - r && x[1] > r && x[1] < l - r
-        })
-        .collect()
+    inside(w, N as f64 * DX, w.radius() + DX)
 }
 
 /// The largest |D(u|φ) − tr A| over the interior, relative to |A|.

@@ -16,7 +16,7 @@
 
 use sphi_core::filters::kernel_table::KernelTable;
 use sphi_core::case::{Case, PressureModel};
-use sphi_core::setup::lattice::{periodic_box, quiet_case, smoothing_length, table};
+use sphi_core::setup::lattice::{inside, periodic_box, quiet_case, smoothing_length, table};
 use sphi_core::particles::Vector;
 use sphi_core::world::World;
 use sphi_core::KernelSpec;
@@ -66,14 +66,7 @@ fn lattice_moments(t: &KernelTable, h: f64) -> (f64, f64) {
 /// Particles two support radii from the lattice edge: they and all their neighbours have a
 /// full support (so the FIT of a linear or quadratic field is exact for the neighbours too).
 fn interior(w: &World<2>) -> Vec<usize> {
-    let r = 2.0 * w.radius() + 0.5 * DX;
-    let l = N as f64 * DX;
-    (0..w.state.particles.len())
-        .filter(|&i| {
-            let x = w.state.particles.pos[i];
-            x[0] > r && x[0] < l - r && x[1] > r && x[1] < l - r
-        })
-        .collect()
+    inside(w, N as f64 * DX, 2.0 * w.radius() + 0.5 * DX)
 }
 
 /// ρ = 1000 + a x² with each particle's mass ρ Δx² (its volume stays Δx²).

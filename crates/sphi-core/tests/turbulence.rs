@@ -34,9 +34,7 @@ fn sheared(n: usize, gamma: f64) -> sphi_core::world::World<2> {
 }
 
 fn interior(w: &sphi_core::world::World<2>) -> Vec<usize> {
-    let r = 2.0 * w.radius() + 0.5 * DX;
-    let l = N as f64 * DX;
-    (0..w.state.particles.len()).filter(|&i| (0..2).all(|a| w.state.particles.pos[i][a] > r && w.state.particles.pos[i][a] < l - r)).collect()
+    sphi_core::setup::lattice::inside(w, N as f64 * DX, 2.0 * w.radius() + 0.5 * DX)
 }
 
 #[test]

@@ -6,7 +6,7 @@
 
 use sphi_core::case::ViscousOperator;
 use sphi_core::particles::Vector;
-use sphi_core::setup::lattice::{periodic_box, quiet_case, smoothing_length, table, SplitMix};
+use sphi_core::setup::lattice::{inside, periodic_box, quiet_case, smoothing_length, table, SplitMix};
 use sphi_core::KernelSpec;
 
 const N: usize = 30;
@@ -28,10 +28,8 @@ fn laplacian_error(n: usize, jitter: f64) -> f64 {
         w.state.particles.vel[i] = Vector::<2>::new(x * x, 0.0);
     }
     w.evaluate();
-    let (r, l) = (w.radius() + DX, N as f64 * DX);
-    let p = &w.state.particles;
-    let inside: Vec<usize> = (0..p.len()).filter(|&i| p.pos[i].iter().all(|&c| c > r && c < l - r)).collect();
-    let mean = inside.iter().map(|&i| w.rates.momentum[i].acc).sum::<Vector<2>>() / inside.len() as f64;
+    let interior = inside(&w, N as f64 * DX, w.radius() + DX);
+    let mean = interior.iter().map(|&i| w.rates.momentum[i].acc).sum::<Vector<2>>() / interior.len() as f64;
     (mean - Vector::<2>::new(2.0 * NU, 0.0)).norm() / (2.0 * NU)
 }
 

@@ -83,6 +83,13 @@ pub fn periodic_box(nx: usize, ny: usize, dx: f64, case: &Case, h: f64, table: K
     World::new(p, model, table, per, Backend::CellList.build())
 }
 
+/// The particles of a square box [0, `side`)² farther than `margin` from its edges (the
+/// operator tests' interior, where the supports are full).
+pub fn inside(w: &World<2>, side: f64, margin: f64) -> Vec<usize> {
+    let pos = &w.state.particles.pos;
+    (0..pos.len()).filter(|&i| (0..2).all(|a| pos[i][a] > margin && pos[i][a] < side - margin)).collect()
+}
+
 /// Deterministic pseudo-random numbers in [−1, 1) (SplitMix64), for perturbations.
 pub struct SplitMix(pub u64);
 
