@@ -9,8 +9,8 @@ use crate::passes::terms::{Channel, MomentumTerm, PairView};
 /// change sign over its negative lobe, and on a disordered arrangement its Laplacian of a
 /// quadratic u is 10% off on average at n = 1 (w's: 0.2%), which left the Taylor–Green
 /// vortex at n = 1 decaying 2% too slowly at 100² (docs/THEORY.md). With u_j − u_i =
-/// r_ji·∇u + ½ r_ji r_ji : ∇∇u and ∫ r_a r_b w'(r)/r d²r = −δ_ab (in 2D, by parts), Σ_j dΩ_j 2(u_i − u_j)(r_ij·∇w)/r² → ∇²u:
-/// the term is ν∇²u to second order on a full support, and, unlike D(μ,σ|φ) (5.22) of
+/// r_ji·∇u + ½ r_ji r_ji : ∇∇u and ∫ r_a r_b w'(r)/r d²r = −δ_ab (in 2D, by parts),
+/// Σ_j dΩ_j 2(u_i − u_j)(r_ij·∇w)/r² → ∇²u: the term is ν∇²u to second order on a full support, and, unlike D(μ,σ|φ) (5.22) of
 /// ∇u from pass A, it reads no stress of the neighbours, so it damps the grid-scale modes
 /// ∇u cannot see and an inviscid-σ scheme keeps its single fused loop. (r·∇w)/r² is
 /// w'(r)/r, finite at r = 0, so the usual 0.01 h² in the denominator is left out: it makes
