@@ -48,6 +48,8 @@ pub struct KernelTable {
     support: f64,
     inv_dq: f64,
     table: Vec<[KernelValues; 2]>,
+    /// φ_n ≡ w and φ_n' ≡ w' at every node (order 0): [`Self::eval_w`] gives every value
+    same: bool,
 }
 
 impl KernelTable {
@@ -68,7 +70,20 @@ impl KernelTable {
         let table = (0..intervals)
             .map(|i| [at(i as f64 * dq), at(((i + 1) as f64 * dq - eps).max(0.0))])
             .collect();
-        KernelTable { support, inv_dq: PER_UNIT_Q, table }
+        let mut t = KernelTable { support, inv_dq: PER_UNIT_Q, table, same: false };
+        t.same = t.phi_is_w();
+        t
+    }
+
+    /// Whether every tabulated φ_n, φ_n' equals w, w' (bit for bit: order 0).
+    fn phi_is_w(&self) -> bool {
+        self.table.iter().flatten().all(|v| v.phi.to_bits() == v.w.to_bits() && v.dphi.to_bits() == v.dw.to_bits())
+    }
+
+    /// φ_n ≡ w: the de-filtering is the identity (order 0), and the pair kernel needs w
+    /// and w' only.
+    pub fn phi_is_w_everywhere(&self) -> bool {
+        self.same
     }
 
     /// The lattice moments β = Σ_j dΩ_j ∂_x f(r_i − r_j) (x_j − x_i) of ∇w and ∇φ_n on the
@@ -124,6 +139,7 @@ impl KernelTable {
                 v.dphi /= bphi;
             }
         }
+        self.same = self.phi_is_w();
     }
 
     /// Support radius in units of h.
@@ -148,6 +164,21 @@ impl KernelTable {
             dphi: a.dphi + t * (b.dphi - a.dphi),
         }
     }
+
+    /// [`Self::eval`] of a table with φ_n ≡ w ([`Self::phi_is_w_everywhere`]): the same
+    /// values, bit for bit, from two interpolations instead of four.
+    #[inline(always)]
+    pub fn eval_w(&self, q: f64) -> KernelValues {
+        let x = q * self.inv_dq;
+        let i = x as usize;
+        if i >= self.table.len() {
+            return KernelValues::default();
+        }
+        let t = x - i as f64;
+        let [a, b] = &self.table[i];
+        let (w, dw) = (a.w + t * (b.w - a.w), a.dw + t * (b.dw - a.dw));
+        KernelValues { w, dw, phi: w, dphi: dw }
+    }
 }
 
 #[cfg(test)]
@@ -155,6 +186,30 @@ mod tests {
     use super::*;
     use crate::filters::filter::Deconvolution;
     use crate::KernelSpec;
+
+    #[test]
+    fn order_zero_tables_take_the_two_value_path_with_the_same_bits() {
+        // (the rational kernel's φ_0 comes from its jets, not bit for bit its w: the table
+        // then keeps the four-value path)
+        for (spec, n) in [(KernelSpec::WendlandC2, 0usize), (KernelSpec::QuinticSpline, 0), (KernelSpec::CubicSpline, 0), (KernelSpec::WendlandC2, 1)] {
+            let w = ConvolutionFilter::from_spec(&spec, 2).unwrap();
+            let phi = DeconvolutionFilter::new(w.clone(), n, Deconvolution::Exact).unwrap();
+            let mut t = KernelTable::new(&phi);
+            assert_eq!(t.phi_is_w_everywhere(), n == 0, "{spec:?} n = {n}");
+            if n > 0 {
+                continue;
+            }
+            let (bw, bphi) = t.lattice_beta(1.3);
+            t.renormalise(bw, bphi);
+            assert!(t.phi_is_w_everywhere(), "{spec:?}: the lattice correction keeps φ_0 = w");
+            for i in 0..20011 {
+                let q = i as f64 * 1.1 * w.support() / 20011.0;
+                let (a, b) = (t.eval(q), t.eval_w(q));
+                let bits = |v: KernelValues| [v.w, v.dw, v.phi, v.dphi].map(f64::to_bits);
+                assert_eq!(bits(a), bits(b), "{spec:?} at q = {q}");
+            }
+        }
+    }
 
     #[test]
     fn interpolation_error_is_small() {

@@ -124,12 +124,15 @@ pub struct PairKernel<'a, const D: usize> {
     inv_h: f64,
     inv_hd1: f64,
     blend: FallbackPair,
+    /// the table's φ_n ≡ w (order 0): ∇φ_ij = ∇w_ij, whatever θ
+    phi_is_w: bool,
 }
 
 impl<'a, const D: usize> PairKernel<'a, D> {
     /// The kernel over these packed fields, periodic images, table and h, with the surface fallback's pair rule.
     pub fn new(side: &'a [Packed<D>], per: &'a Periodicity<D>, table: &'a KernelTable, h: f64, blend: FallbackPair) -> Self {
-        PairKernel { side, per, table, h, inv_h: 1.0 / h, inv_hd1: 1.0 / h.powi(D as i32 + 1), blend }
+        let phi_is_w = table.phi_is_w_everywhere();
+        PairKernel { side, per, table, h, inv_h: 1.0 / h, inv_hd1: 1.0 / h.powi(D as i32 + 1), blend, phi_is_w }
     }
 
     /// θ_ij: min(θ_i, θ_j) (pair-symmetric: the pair forces stay equal and opposite) or θ_i
@@ -150,10 +153,17 @@ impl<'a, const D: usize> PairKernel<'a, D> {
         let dx = self.per.displacement(&si.pos, &sj.pos);
         let r = dx.norm();
         let re = pair_distance(r, self.h);
+        let s = self.inv_hd1 / re;
+        if self.phi_is_w {
+            // the blend below is ∇w + θ·0: the same bits without it (sums never hold −0)
+            let kv = self.table.eval_w(re * self.inv_h);
+            let dw_r = kv.dw * s;
+            let gw = dx * dw_r;
+            return Pair { dx, r, kv, gphi: gw, gw, dw_r, dphi_r: dw_r, vol: sj.vol };
+        }
         let kv = self.table.eval(re * self.inv_h);
         let theta = self.pair_weight(si.theta, sj.theta);
         let d = kv.dw + theta * (kv.dphi - kv.dw);
-        let s = self.inv_hd1 / re;
         let (dw_r, dphi_r) = (kv.dw * s, d * s);
         Pair { dx, r, kv, gphi: dx * dphi_r, gw: dx * dw_r, dw_r, dphi_r, vol: sj.vol }
     }
