@@ -26,21 +26,6 @@ pub struct Stepper<const D: usize> {
     p_prev: Vec<f64>,
 }
 
-/// `dst` = `src`, copied in parallel blocks (a step saves seven arrays; a serial copy was
-/// a tenth of a standard-SPH step on two threads, docs/BENCHMARKS.md).
-fn copy<T: Copy + Send + Sync>(dst: &mut Vec<T>, src: &[T]) {
-    if dst.len() != src.len() {
-        // the first step, or particles removed: the buffer's length changes
-        dst.clear();
-        dst.extend_from_slice(src);
-        return;
-    }
-    dst.par_chunks_mut(COPY_BLOCK).zip(src.par_chunks(COPY_BLOCK)).for_each(|(d, s)| d.copy_from_slice(s));
-}
-
-/// Elements per block of [`copy`].
-const COPY_BLOCK: usize = 8192;
-
 /// `f(i, u, ρ, p, r, ũ)` on every fluid particle's evolved state, in parallel (each
 /// particle on its own: the same result for every thread count).
 fn update_fluid<const D: usize, F>(p: &mut Particles<D>, f: F)
@@ -64,14 +49,14 @@ impl<const D: usize> Stepper<D> {
     /// Keep the state at the start of the step (`history`: the previous state too, which
     /// Verlet changes).
     pub fn save(&mut self, p: &Particles<D>, history: bool) {
-        copy(&mut self.pos, &p.pos);
-        copy(&mut self.vel, &p.vel);
-        copy(&mut self.rho, &p.rho);
-        copy(&mut self.p, &p.p);
+        self.pos.clone_from(&p.pos);
+        self.vel.clone_from(&p.vel);
+        self.rho.clone_from(&p.rho);
+        self.p.clone_from(&p.p);
         if history {
-            copy(&mut self.vel_prev, &p.vel_prev);
-            copy(&mut self.rho_prev, &p.rho_prev);
-            copy(&mut self.p_prev, &p.p_prev);
+            self.vel_prev.clone_from(&p.vel_prev);
+            self.rho_prev.clone_from(&p.rho_prev);
+            self.p_prev.clone_from(&p.p_prev);
         }
     }
 
@@ -82,14 +67,14 @@ impl<const D: usize> Stepper<D> {
 
     /// Back to the state at the start of the step (`history` as it was saved).
     pub fn restore(&self, p: &mut Particles<D>, history: bool) {
-        copy(&mut p.pos, &self.pos);
-        copy(&mut p.vel, &self.vel);
-        copy(&mut p.rho, &self.rho);
-        copy(&mut p.p, &self.p);
+        p.pos.clone_from(&self.pos);
+        p.vel.clone_from(&self.vel);
+        p.rho.clone_from(&self.rho);
+        p.p.clone_from(&self.p);
         if history {
-            copy(&mut p.vel_prev, &self.vel_prev);
-            copy(&mut p.rho_prev, &self.rho_prev);
-            copy(&mut p.p_prev, &self.p_prev);
+            p.vel_prev.clone_from(&self.vel_prev);
+            p.rho_prev.clone_from(&self.rho_prev);
+            p.p_prev.clone_from(&self.p_prev);
         }
     }
 
