@@ -147,16 +147,24 @@ impl KernelTable {
         self.support
     }
 
-    /// w, w', φ_n, φ_n' at q by linear interpolation within its interval; zero beyond the table.
+    /// The interval q falls in (its two ends' values) and q's fraction t of it; None beyond
+    /// the table.
     #[inline(always)]
-    pub fn eval(&self, q: f64) -> KernelValues {
+    fn interval(&self, q: f64) -> Option<(f64, &[KernelValues; 2])> {
         let x = q * self.inv_dq;
         let i = x as usize;
         if i >= self.table.len() {
-            return KernelValues::default();
+            return None;
         }
-        let t = x - i as f64;
-        let [a, b] = &self.table[i];
+        Some((x - i as f64, &self.table[i]))
+    }
+
+    /// w, w', φ_n, φ_n' at q by linear interpolation within its interval; zero beyond the table.
+    #[inline(always)]
+    pub fn eval(&self, q: f64) -> KernelValues {
+        let Some((t, [a, b])) = self.interval(q) else {
+            return KernelValues::default();
+        };
         KernelValues {
             w: a.w + t * (b.w - a.w),
             dw: a.dw + t * (b.dw - a.dw),
@@ -169,13 +177,9 @@ impl KernelTable {
     /// values, bit for bit, from two interpolations instead of four.
     #[inline(always)]
     pub fn eval_w(&self, q: f64) -> KernelValues {
-        let x = q * self.inv_dq;
-        let i = x as usize;
-        if i >= self.table.len() {
+        let Some((t, [a, b])) = self.interval(q) else {
             return KernelValues::default();
-        }
-        let t = x - i as f64;
-        let [a, b] = &self.table[i];
+        };
         let (w, dw) = (a.w + t * (b.w - a.w), a.dw + t * (b.dw - a.dw));
         KernelValues { w, dw, phi: w, dphi: dw }
     }
