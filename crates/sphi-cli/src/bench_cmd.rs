@@ -131,7 +131,7 @@ fn scaled_case(text: &str, set: &[String], method: &[String], fluid: usize) -> R
     let mut keys: Vec<String> = set.to_vec();
     keys.extend_from_slice(method);
     let case = Case::from_toml_str(text, &keys).map_err(|e| CliError::Case(format!("benchmark case: {e}")))?;
-    let n0 = sphi_core::setup::build(&case).map_err(CliError::Setup)?.particles().count(Kind::Fluid);
+    let n0 = sphi_core::setup::build::<2>(&case).map_err(CliError::Setup)?.particles().count(Kind::Fluid);
     if n0 == 0 {
         return Err(CliError::Case("benchmark case: it has no fluid particles".into()));
     }

@@ -42,16 +42,16 @@ pub struct Written {
 }
 
 /// A checkpoint as read back.
-pub struct Checkpoint {
-    pub state: RunState<2>,
+pub struct Checkpoint<const D: usize> {
+    pub state: RunState<D>,
     pub loop_state: LoopState,
     pub written: Written,
     pub version: String,
 }
 
-impl Checkpoint {
+impl<const D: usize> Checkpoint<D> {
     /// Put the checkpointed state into a world freshly built from the same case.
-    pub fn restore(self, w: &mut World<2>) {
+    pub fn restore(self, w: &mut World<D>) {
         let time = self.state.clock.time;
         w.state = self.state;
         // the rates at the checkpointed state, with time-dependent forcing at its time
@@ -106,7 +106,7 @@ fn err(path: &Path) -> impl Fn(hdf5::Error) -> CliError + '_ {
 
 /// Write `RUN_DIR/checkpoint.h5` atomically (a temporary file renamed over the old one:
 /// a crash while writing leaves the previous checkpoint intact).
-pub fn write(dir: &Path, w: &World<2>, ls: &LoopState, written: &Written) -> Result<(), CliError> {
+pub fn write<const D: usize>(dir: &Path, w: &World<D>, ls: &LoopState, written: &Written) -> Result<(), CliError> {
     let path = dir.join(FILE);
     let tmp = dir.join("checkpoint.h5.tmp");
     let e = err(&tmp);
@@ -123,21 +123,31 @@ pub fn write(dir: &Path, w: &World<2>, ls: &LoopState, written: &Written) -> Res
     std::fs::rename(&tmp, &path).map_err(|x| CliError::Io(format!("{}: {x}", path.display())))
 }
 
-/// Read `RUN_DIR/checkpoint.h5`.
-pub fn read(dir: &Path) -> Result<Checkpoint, CliError> {
-    let path = dir.join(FILE);
-    if !path.exists() {
-        return Err(CliError::Usage(format!(
-            "{} has no {FILE}: nothing to resume (a run writes one every output.checkpoint_every_minutes and when it ends)",
-            dir.display()
-        )));
+/// An error unless `RUN_DIR/checkpoint.h5` exists.
+pub fn check_exists(dir: &Path) -> Result<(), CliError> {
+    if dir.join(FILE).exists() {
+        return Ok(());
     }
+    Err(CliError::Usage(format!(
+        "{} has no {FILE}: nothing to resume (a run writes one every output.checkpoint_every_minutes and when it ends)",
+        dir.display()
+    )))
+}
+
+/// Read `RUN_DIR/checkpoint.h5` of a D-dimensional run.
+pub fn read<const D: usize>(dir: &Path) -> Result<Checkpoint<D>, CliError> {
+    let path = dir.join(FILE);
+    check_exists(dir)?;
     let e = err(&path);
     let f = unlocked().open(&path).map_err(&e)?;
     let d1 = |name: &str| -> Result<Vec<f64>, CliError> { f.dataset(name).and_then(|d| d.read_raw::<f64>()).map_err(&e) };
     let di = |name: &str| -> Result<Vec<i32>, CliError> { f.dataset(name).and_then(|d| d.read_raw::<i32>()).map_err(&e) };
-    let d2 = |name: &str| -> Result<Vec<Vector<2>>, CliError> {
-        Ok(d1(name)?.chunks_exact(2).map(|c| Vector::<2>::new(c[0], c[1])).collect())
+    let d2 = |name: &str| -> Result<Vec<Vector<D>>, CliError> {
+        let v = d1(name)?;
+        if v.len() % D != 0 {
+            return Err(CliError::Io(format!("{}: damaged checkpoint ({name} is not {D}D)", path.display())));
+        }
+        Ok(v.chunks_exact(D).map(Vector::<D>::from_column_slice).collect())
     };
     let version = f
         .attr("sphi_version")
@@ -188,7 +198,7 @@ pub fn read(dir: &Path) -> Result<Checkpoint, CliError> {
         return Err(bad("fields of different lengths"));
     }
     let map = scalars(&f, &e)?;
-    let mut state: RunState<2> = from_scalars(&map, &path)?;
+    let mut state: RunState<D> = from_scalars(&map, &path)?;
     state.particles = p;
     Ok(Checkpoint { state, loop_state: from_scalars(&map, &path)?, written: from_scalars(&map, &path)?, version })
 }

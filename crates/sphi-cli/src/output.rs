@@ -213,7 +213,7 @@ impl RunOutput {
             }
         }
         h5.close().map_err(&e)?;
-        write_atomic(&dir.join("particles.xdmf"), &xdmf(&snapshots, case.mixing.is_some()))?;
+        write_atomic(&dir.join("particles.xdmf"), &xdmf(&snapshots, case.mixing.is_some(), case.dim))?;
         let last_step = snapshots.last().map(|s| s.1);
         Ok(RunOutput {
             dir: dir.to_path_buf(),
@@ -253,7 +253,7 @@ impl RunOutput {
         self.probes.flush().map_err(io_err(&path))
     }
 
-    pub fn energy_row(&mut self, w: &sphi_core::world::World<2>) -> Result<(), CliError> {
+    pub fn energy_row<const D: usize>(&mut self, w: &sphi_core::world::World<D>) -> Result<(), CliError> {
         use std::io::Write;
         let path = self.dir.join("energy.csv");
         let turb = sphi_core::diagnostics::turbulence(w, eddy(w).as_deref());
@@ -295,7 +295,7 @@ impl RunOutput {
         self.energy.flush().map_err(io_err(&path))
     }
 
-    pub fn snapshot_if_new(&mut self, w: &sphi_core::world::World<2>) -> Result<(), CliError> {
+    pub fn snapshot_if_new<const D: usize>(&mut self, w: &sphi_core::world::World<D>) -> Result<(), CliError> {
         if self.last_step != Some(w.state.clock.step) {
             self.snapshot(w)?;
         }
@@ -303,7 +303,7 @@ impl RunOutput {
     }
 
     /// Append snapshot k as group /snapshot_00000k and rewrite the XDMF index.
-    pub fn snapshot(&mut self, w: &sphi_core::world::World<2>) -> Result<(), CliError> {
+    pub fn snapshot<const D: usize>(&mut self, w: &sphi_core::world::World<D>) -> Result<(), CliError> {
         let path = self.dir.join("particles.h5");
         let e = h5err(&path);
         let k = self.snapshots.len();
@@ -326,19 +326,20 @@ impl RunOutput {
             let m = sphi_core::diagnostics::mixing(w, cell);
             g.new_dataset::<i32>().shape([n]).create("interface").and_then(|d| d.write_raw(&m.interface)).map_err(&e)?;
         }
-        let sgs: Vec<f64> = turb.sgs.iter().flatten().copied().collect();
-        g.new_dataset::<f64>().shape([n, 3]).create("sgs").and_then(|d| d.write_raw(&sgs)).map_err(&e)?;
+        let nc = sphi_core::diagnostics::turbulence::sgs_components(D);
+        let sgs: Vec<f64> = turb.sgs.iter().flat_map(|c| c[..nc].iter().copied()).collect();
+        g.new_dataset::<f64>().shape([n, nc]).create("sgs").and_then(|d| d.write_raw(&sgs)).map_err(&e)?;
         drop(g);
         h5.close().map_err(&e)?;
         self.snapshots.push((w.state.clock.time, w.state.clock.step, w.state.particles.len()));
         self.last_step = Some(w.state.clock.step);
-        write_atomic(&self.dir.join("particles.xdmf"), &xdmf(&self.snapshots, self.mixing_cell.is_some()))
+        write_atomic(&self.dir.join("particles.xdmf"), &xdmf(&self.snapshots, self.mixing_cell.is_some(), D))
     }
 
-    pub fn summary(
+    pub fn summary<const D: usize>(
         &self,
         case: &sphi_core::case::Case,
-        w: &sphi_core::world::World<2>,
+        w: &sphi_core::world::World<D>,
         wall: f64,
         fluid0: usize,
         status: &str,
@@ -400,10 +401,10 @@ impl RunOutput {
 
 /// Write the particle fields as datasets of `g`: those a snapshot shows, and with `all`
 /// also the ones only a checkpoint needs (normal, completeness, dry).
-pub(crate) fn put_particles(g: &hdf5::Group, p: &sphi_core::particles::Particles<2>, all: bool) -> hdf5::Result<()> {
+pub(crate) fn put_particles<const D: usize>(g: &hdf5::Group, p: &sphi_core::particles::Particles<D>, all: bool) -> hdf5::Result<()> {
     let n = p.len();
-    let vec2 = |v: &[sphi_core::particles::Vector<2>]| -> Vec<f64> { v.iter().flat_map(|x| [x[0], x[1]]).collect() };
-    let put2 = |nm: &str, data: Vec<f64>| g.new_dataset::<f64>().shape([n, 2]).create(nm).and_then(|d| d.write_raw(&data));
+    let vec2 = |v: &[sphi_core::particles::Vector<D>]| -> Vec<f64> { v.iter().flat_map(|x| x.iter().copied()).collect() };
+    let put2 = |nm: &str, data: Vec<f64>| g.new_dataset::<f64>().shape([n, D]).create(nm).and_then(|d| d.write_raw(&data));
     let put1 = |nm: &str, data: &[f64]| g.new_dataset::<f64>().shape([n]).create(nm).and_then(|d| d.write_raw(data));
     let puti = |nm: &str, data: &[i32]| g.new_dataset::<i32>().shape([n]).create(nm).and_then(|d| d.write_raw(data));
     put2("position", vec2(&p.pos))?;
@@ -434,14 +435,16 @@ pub(crate) fn put_particles(g: &hdf5::Group, p: &sphi_core::particles::Particles
 }
 
 /// The eddy viscosity of each particle in an LES run (for the dissipation diagnostic).
-fn eddy(w: &sphi_core::world::World<2>) -> Option<Vec<f64>> {
+fn eddy<const D: usize>(w: &sphi_core::world::World<D>) -> Option<Vec<f64>> {
     w.scheme.viscosity.filter(|v| v.smagorinsky > 0.0).map(|v| w.rates.continuity.iter().map(|r| v.eddy(&r.grad_u)).collect())
 }
 
 /// The XDMF 3 index of all snapshots: a temporal collection of polyvertex grids whose
 /// arrays live in particles.h5 (ParaView: "Xdmf3ReaderT" / "XDMF Reader").
-/// The XDMF index of the snapshots; `interface`: they hold the mixing interface marker.
-pub fn xdmf(snaps: &[(f64, u64, usize)], interface: bool) -> String {
+/// The XDMF index of the snapshots of a `dim`-dimensional run; `interface`: they hold the
+/// mixing interface marker.
+pub fn xdmf(snaps: &[(f64, u64, usize)], interface: bool, dim: usize) -> String {
+    let geometry = if dim == 3 { "XYZ" } else { "XY" };
     let mut s = String::from(
         "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n  <Domain>\n    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
     );
@@ -450,11 +453,11 @@ pub fn xdmf(snaps: &[(f64, u64, usize)], interface: bool) -> String {
         s.push_str(&format!("      <Grid Name=\"{g}\" GridType=\"Uniform\">\n        <Time Value=\"{t:.9e}\"/>\n"));
         s.push_str(&format!("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{n}\" NodesPerElement=\"1\"/>\n"));
         s.push_str(&format!(
-            "        <Geometry GeometryType=\"XY\">\n          <DataItem Dimensions=\"{n} 2\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">particles.h5:/{g}/position</DataItem>\n        </Geometry>\n"
+            "        <Geometry GeometryType=\"{geometry}\">\n          <DataItem Dimensions=\"{n} {dim}\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">particles.h5:/{g}/position</DataItem>\n        </Geometry>\n"
         ));
         for (name, ty, comps, nt) in [
-            ("velocity", "Vector", 2, "Float"),
-            ("velocity_smoothed", "Vector", 2, "Float"),
+            ("velocity", "Vector", dim, "Float"),
+            ("velocity_smoothed", "Vector", dim, "Float"),
             ("density", "Scalar", 1, "Float"),
             ("pressure", "Scalar", 1, "Float"),
             ("density_smoothed", "Scalar", 1, "Float"),
@@ -467,7 +470,7 @@ pub fn xdmf(snaps: &[(f64, u64, usize)], interface: bool) -> String {
             ("tke", "Scalar", 1, "Float"),
             ("dissipation", "Scalar", 1, "Float"),
             ("vorticity", "Scalar", 1, "Float"),
-            ("sgs", "Vector", 3, "Float"),
+            ("sgs", if dim == 3 { "Tensor6" } else { "Vector" }, sphi_core::diagnostics::turbulence::sgs_components(dim), "Float"),
             ("interface", "Scalar", 1, "Int"),
         ] {
             if name == "interface" && !interface {

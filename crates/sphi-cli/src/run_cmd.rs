@@ -101,7 +101,10 @@ pub fn check_fresh(out_dir: &Path, overwrite: bool, flag: &str) -> Result<(), Cl
 /// true the run ends cleanly (checkpoint, last snapshot, summary with status
 /// "interrupted", files closed) and returns [`CliError::Interrupted`].
 pub fn simulate(case: &Case, out_dir: &Path, progress: bool, stop: &mut dyn FnMut() -> bool) -> Result<(), CliError> {
-    time_loop(case, out_dir, progress, stop, None)
+    match case.dim {
+        3 => time_loop::<3>(case, out_dir, progress, stop, None),
+        _ => time_loop::<2>(case, out_dir, progress, stop, None),
+    }
 }
 
 /// `sphi resume RUN_DIR`: continue a run from its checkpoint with its resolved case
@@ -109,26 +112,34 @@ pub fn simulate(case: &Case, out_dir: &Path, progress: bool, stop: &mut dyn FnMu
 /// outputs. Without overrides other than `time.end` and output keys, the result is
 /// bit-identical to a run that was never stopped.
 pub fn resume(dir: &Path, overrides: &[String], progress: bool, stop: &mut dyn FnMut() -> bool) -> Result<(), CliError> {
-    let ck = checkpoint::read(dir)?;
+    checkpoint::check_exists(dir)?;
     let (case, text) = load_case_text(&dir.join("case.toml"), overrides)?;
+    match case.dim {
+        3 => resume_in::<3>(dir, &case, &text, progress, stop),
+        _ => resume_in::<2>(dir, &case, &text, progress, stop),
+    }
+}
+
+fn resume_in<const D: usize>(dir: &Path, case: &Case, text: &str, progress: bool, stop: &mut dyn FnMut() -> bool) -> Result<(), CliError> {
+    let ck = checkpoint::read::<D>(dir)?;
     if ck.version != sphi_core::VERSION {
         eprintln!("sphi: warning: the checkpoint was written by sphi {}, this is {}: the continuation may differ from an uninterrupted run", ck.version, sphi_core::VERSION);
     }
     if progress {
         eprintln!("sphi: resuming {} at t = {:.6} s (step {})", dir.display(), ck.state.clock.time, ck.state.clock.step);
     }
-    time_loop(&case, dir, progress, stop, Some(ck)).map_err(|e| match e {
-        CliError::Setup(e) => CliError::Case(format!("{}: {}", dir.join("case.toml").display(), sphi_core::case::locate(&text, e))),
+    time_loop(case, dir, progress, stop, Some(ck)).map_err(|e| match e {
+        CliError::Setup(e) => CliError::Case(format!("{}: {}", dir.join("case.toml").display(), sphi_core::case::locate(text, e))),
         e => e,
     })
 }
 
-fn time_loop(case: &Case, out_dir: &Path, progress: bool, stop: &mut dyn FnMut() -> bool, from: Option<Checkpoint>) -> Result<(), CliError> {
+fn time_loop<const D: usize>(case: &Case, out_dir: &Path, progress: bool, stop: &mut dyn FnMut() -> bool, from: Option<Checkpoint<D>>) -> Result<(), CliError> {
     let init = match &case.initial.file {
         Some(f) => Some(crate::initial::load(Path::new(f)).map_err(CliError::Setup)?),
         None => None,
     };
-    let mut world = sphi_core::setup::build_with(case, init.as_ref()).map_err(CliError::Setup)?;
+    let mut world = sphi_core::setup::build_with::<D>(case, init.as_ref()).map_err(CliError::Setup)?;
     // a new run keeps a copy of its initial file, and its case.toml points there: the run
     // directory is complete (and `sphi resume` finds it)
     let resolved;
@@ -154,8 +165,8 @@ fn time_loop(case: &Case, out_dir: &Path, progress: bool, stop: &mut dyn FnMut()
     let ck_steps = case.output.checkpoint_every_steps;
     let ck_wall = case.output.checkpoint_every_minutes.unwrap_or(10.0) * 60.0;
     let started = Instant::now();
-    let sample = |w: &sphi_core::world::World<2>| -> Vec<f64> {
-        case.probe.iter().map(|p| diagnostics::sample(w, p, case.domain.min, case.domain.max)).collect()
+    let sample = |w: &sphi_core::world::World<D>| -> Vec<f64> {
+        case.probe.iter().map(|p| diagnostics::sample(w, p, &case.domain.min, &case.domain.max)).collect()
     };
     let (mut out, mut ls) = match from {
         None => {
@@ -212,7 +223,8 @@ fn time_loop(case: &Case, out_dir: &Path, progress: bool, stop: &mut dyn FnMut()
                     Guard::TooFewNeighbours => "had too few neighbours",
                     Guard::DensityOut => "left guards.density_range",
                 };
-                let msg = format!("sphi: removed fluid particle {} that {why} at ({:.4}, {:.4}), step {}, t = {:.6} s", r.particle, r.pos[0], r.pos[1], r.step, r.time);
+                let at: Vec<String> = r.pos.iter().map(|x| format!("{x:.4}")).collect();
+                let msg = format!("sphi: removed fluid particle {} that {why} at ({}), step {}, t = {:.6} s", r.particle, at.join(", "), r.step, r.time);
                 match &bar {
                     Some(b) => b.println(msg),
                     None => eprintln!("{msg}"),

@@ -119,7 +119,7 @@ proptest! {
         let text = apply(BASE, &edits);
         if let Ok(case) = Case::from_toml_str(&text, &[]) {
             // set-up of a valid case: particles, walls, kernel tables (no time steps)
-            let _ = sphi_core::setup::build(&case);
+            let _ = sphi_core::setup::build::<2>(&case);
         }
     }
 

@@ -225,7 +225,7 @@ fn small(t: &Table) -> Option<Table> {
         let Ok(case) = Case::from_toml_str(&toml::to_string(&c).unwrap(), &[]) else { continue };
         // (the set-up checks what depends on the built lattice, e.g. a gate's thickness)
         if fluid_estimate(&case) <= SMALL as f64 {
-            match sphi_core::setup::build(&case) {
+            match sphi_core::setup::build::<2>(&case) {
                 Ok(_) => return Some(c),
                 Err(e) => eprintln!("spacing {}: {e}", dx * f as f64),
             }
@@ -640,7 +640,7 @@ fn run(input: &Input) -> Result<Outcome, String> {
     if case.initial.file.is_some() {
         return Ok(Outcome::TooLarge);
     }
-    let mut world = match sphi_core::setup::build(&case) {
+    let mut world = match sphi_core::setup::build::<2>(&case) {
         Ok(w) => w,
         // as sphi reports it: located in the case text
         Err(e) => return check_error(input, &sphi_core::case::locate(&input.text, e), schema).map(|_| Outcome::SetupError),

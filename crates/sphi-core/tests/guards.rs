@@ -34,7 +34,7 @@ end = 1.0
 "#
     );
     let case = Case::from_toml_str(&text, &[]).unwrap();
-    sphi_core::setup::build(&case).unwrap()
+    sphi_core::setup::build::<2>(&case).unwrap()
 }
 
 fn fluid(w: &World<2>) -> usize {
@@ -137,7 +137,7 @@ fn too_few_neighbours_stops_or_removes() {
 fn tank_steps(last: impl FnOnce(&mut World<2>)) -> (World<2>, Result<f64, SolverError>) {
     let text = include_str!("../../../cases/hydrostatic.toml");
     let o = ["guards.max_removed=1.0".to_string(), "guards.density_range=[0.0, inf]".to_string()];
-    let mut w = sphi_core::setup::build(&Case::from_toml_str(text, &o).unwrap()).unwrap();
+    let mut w = sphi_core::setup::build::<2>(&Case::from_toml_str(text, &o).unwrap()).unwrap();
     for _ in 0..39 {
         w.step().unwrap();
     }
@@ -215,5 +215,5 @@ fn falling_dt() -> World<2> {
     let text = include_str!("../../../cases/hydrostatic.toml");
     // without the density guard, which would remove the first particles to blow up
     let case = Case::from_toml_str(text, &["time.dt=2e-3".into(), "guards.density_range=[0.0, inf]".into()]).unwrap();
-    sphi_core::setup::build(&case).unwrap()
+    sphi_core::setup::build::<2>(&case).unwrap()
 }

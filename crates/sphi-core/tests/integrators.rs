@@ -19,7 +19,7 @@ fn run(integrator: &str, dt: f64, euler_every: u64) -> (Vec<Vector<2>>, Vec<Vect
     ]
     .into();
     let case = Case::from_toml_str(include_str!("../../../cases/taylor_green.toml"), &sets).unwrap();
-    let mut w = sphi_core::setup::build(&case).unwrap();
+    let mut w = sphi_core::setup::build::<2>(&case).unwrap();
     let steps = (0.04 / dt).round() as usize;
     for _ in 0..steps {
         w.step().unwrap();

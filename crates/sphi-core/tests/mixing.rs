@@ -12,7 +12,7 @@ use sphi_core::world::World;
 /// Δx = 0.004), the reservoir's particles unflagged, each bed particle flagged by `flag`.
 fn bed(flag: impl Fn(f64, f64) -> i32) -> World<2> {
     let case = Case::from_toml_str(include_str!("../../../cases/wetbed_d070.toml"), &[]).unwrap();
-    let mut w = build(&case).unwrap();
+    let mut w = build::<2>(&case).unwrap();
     w.evaluate();
     let p = &mut w.state.particles;
     for i in 0..p.len() {
@@ -90,7 +90,7 @@ fn the_mixing_measure_is_zero_for_separate_bodies_and_one_for_a_fine_mix() {
 fn before_the_first_evaluation_there_is_only_the_measure() {
     // no neighbour lists yet: no interface, no tilt (and no panic); the cells need none
     let case = Case::from_toml_str(include_str!("../../../cases/wetbed_d070.toml"), &[]).unwrap();
-    let mut w = build(&case).unwrap();
+    let mut w = build::<2>(&case).unwrap();
     for i in 0..w.state.particles.len() {
         let x = w.state.particles.pos[i][0];
         if w.state.particles.kind[i] == Kind::Fluid && x > 0.39 {

@@ -193,7 +193,7 @@ fn thread_count_does_not_change_a_full_case_with(integrator: &str) {
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| {
-            let mut w = sphi_core::setup::build(&case).unwrap();
+            let mut w = sphi_core::setup::build::<2>(&case).unwrap();
             for _ in 0..25 {
                 w.step().unwrap();
             }
@@ -246,7 +246,7 @@ fn boundary_particles_above_the_surface_are_dry() {
         end = 0.01
     "#;
     let case = sphi_core::case::Case::from_toml_str(text, &[]).unwrap();
-    let mut w = sphi_core::setup::build(&case).unwrap();
+    let mut w = sphi_core::setup::build::<2>(&case).unwrap();
     w.evaluate();
     let p = &w.state.particles;
     let (mut dry_above, mut wet_below) = (0, 0);
@@ -279,7 +279,7 @@ fn density_diffusion_leaves_a_column_at_rest_alone() {
     let rate = |hydrostatic: bool| {
         let h = smoothing_length(19.0, DX);
         let mut case = quiet_case(DX, 10.0);
-        case.physics.gravity = [0.0, -9.81];
+        case.physics.gravity = vec![0.0, -9.81];
         case.pressure.delta = 0.1;
         case.pressure.hydrostatic_diffusion = hydrostatic;
         let mut w = periodic_box(20, 20, DX, &case, h, table(&KernelSpec::QuinticSpline, 2, 0).unwrap(), [true, false]);
@@ -367,7 +367,7 @@ fn neighbour_skin_does_not_change_results() {
     let run = |skin: f64| {
         let sets = vec!["particles.spacing=0.02".to_string(), format!("sph.neighbour_skin={skin}")];
         let case = sphi_core::case::Case::from_toml_str(text, &sets).unwrap();
-        let mut w = sphi_core::setup::build(&case).unwrap();
+        let mut w = sphi_core::setup::build::<2>(&case).unwrap();
         for _ in 0..400 {
             w.step().unwrap();
         }
@@ -462,7 +462,7 @@ end = 1.0
     // support (θ = 1: completeness ≥ fallback + ramp)
     let worst = |order: usize, pair: FallbackPair, full_only: bool| {
         let case = sphi_core::case::Case::from_toml_str(text, &[format!("sph.order={order}")]).unwrap();
-        let mut w = sphi_core::setup::build(&case).unwrap();
+        let mut w = sphi_core::setup::build::<2>(&case).unwrap();
         w.scheme.surface.pair = pair;
         w.evaluate();
         let p = &w.state.particles;

@@ -48,7 +48,7 @@ cfl = 0.2
     let mut overrides: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
     overrides.push("initial.file=\"(arrays)\"".into());
     let case = Case::from_toml_str(&text, &overrides).unwrap();
-    sphi_core::setup::build_with(&case, Some(init)).unwrap()
+    sphi_core::setup::build_with::<2>(&case, Some(init)).unwrap()
 }
 
 /// Uniform fields: velocity (u, v) and pressure p0 on every one of the (L/Δx)² particles.
@@ -187,7 +187,7 @@ cfl = 0.2
 "#
     );
     let case = Case::from_toml_str(&text, &[]).unwrap();
-    let mut w = sphi_core::setup::build(&case).unwrap();
+    let mut w = sphi_core::setup::build::<2>(&case).unwrap();
     let series = |y: f64, t: f64| {
         let mut u = f / (2.0 * nu) * y * (h - y);
         for k in (1..200).step_by(2) {

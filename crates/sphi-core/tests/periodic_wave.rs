@@ -46,7 +46,7 @@ fn run(extra: &[&str]) -> Record {
     let crest = wave.surface(0.0).0 - depth;
     let exact = |x: f64, t: f64| wave.surface(x - c * t + x_up).0 - depth;
     let gauges: Vec<f64> = case.probe.iter().map(|p| p.x.expect("gauges")).collect();
-    let mut w = sphi_core::setup::build(&case).unwrap();
+    let mut w = sphi_core::setup::build::<2>(&case).unwrap();
     let e0 = w.kinetic_energy() + w.potential_energy();
     let ew = wave_energy(&wave, case.physics.rho0, -case.physics.gravity[1]);
     let (mut next, every) = (0.0, 0.005);

@@ -40,7 +40,7 @@ dt = 1.0e-6
 "#
         );
         let case = Case::from_toml_str(&text, &[]).unwrap();
-        let mut w = build(&case).unwrap();
+        let mut w = build::<2>(&case).unwrap();
         w.step().unwrap(); // the wall state is set at the start of a step
         let y = 0.005;
         let expected = 1000.0 * 9.81 * (0.1 - y);

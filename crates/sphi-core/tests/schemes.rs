@@ -29,12 +29,12 @@ fn a_named_scheme_sets_its_keys() {
     assert_eq!(c.viscosity.artificial, 0.02);
     assert_eq!((c.sph.order, c.sph.kernel.as_str()), (0, "wendland-c2"));
     // the world's scheme carries the name and the parts
-    let w = sphi_core::setup::build(&c).unwrap();
+    let w = sphi_core::setup::build::<2>(&c).unwrap();
     assert_eq!(w.scheme.name, "delta-sph");
     assert_eq!(w.scheme.density_diffusion.map(|d| d.delta), Some(0.1));
     // without a name: "custom", and the default closure (the pressure equation)
     let plain = Case::from_toml_str(&TANK.replace("scheme = \"delta-sph\"", ""), &[]).unwrap();
-    assert_eq!(sphi_core::setup::build(&plain).unwrap().scheme.name, "custom");
+    assert_eq!(sphi_core::setup::build::<2>(&plain).unwrap().scheme.name, "custom");
     assert_eq!(plain.pressure.model, PressureModel::Equation);
 }
 

@@ -23,7 +23,7 @@ fn every_shipped_case_builds() {
         if p.extension().is_some_and(|x| x == "toml") {
             let text = std::fs::read_to_string(&p).unwrap();
             let case = Case::from_toml_str(&text, &[]).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-            sphi_core::setup::build(&case).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            sphi_core::setup::build::<2>(&case).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             n += 1;
         }
     }

@@ -12,7 +12,7 @@ fn taylor_green(extra: &[&str]) -> (f64, f64) {
     let mut sets = vec!["particles.spacing=0.03125".to_string(), "time.end=0.5".to_string()];
     sets.extend(extra.iter().map(|s| s.to_string()));
     let case = Case::from_toml_str(include_str!("../../../cases/taylor_green.toml"), &sets).unwrap();
-    let mut w = sphi_core::setup::build(&case).unwrap();
+    let mut w = sphi_core::setup::build::<2>(&case).unwrap();
     let (nu, k) = (0.01, 2.0 * PI);
     let b = -2.0 * nu * k * k;
     let (mut ts, mut ln_max) = (Vec::new(), Vec::new());

@@ -75,7 +75,7 @@ fn the_radial_force_has_a_notch_between_each_two_boundary_particles() {
 fn along_the_shipped_beach_the_normal_force_never_pushes_along_the_slope() {
     let case = Case::from_toml_str(include_str!("../../../cases/wave.toml"), &[]).unwrap();
     let f = case.flume.clone().unwrap();
-    let w = build(&case).unwrap();
+    let w = build::<2>(&case).unwrap();
     let p = &w.state.particles;
     let walls: Vec<(V, V)> = (0..p.len()).filter(|&i| p.kind[i] == Kind::FixedBoundary).map(|i| (p.pos[i], p.normal[i])).collect();
     let dx = case.particles.spacing;
@@ -142,7 +142,7 @@ r0_spacings = 1.0
 end = 1.0
 "#;
     let case = Case::from_toml_str(text, &[]).unwrap();
-    let mut w = build(&case).unwrap();
+    let mut w = build::<2>(&case).unwrap();
     let p = &mut w.state.particles;
     let fluid: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i] == Kind::Fluid).collect();
     // two neighbours in the middle of the tank, one moved onto the other
@@ -169,7 +169,7 @@ fn rows_parallel_to_the_beach_push_the_same_all_along_it() {
         let set = [format!("boundary.layout=\"{layout}\""), "boundary.force=\"damped-normal\"".to_string()];
         let case = Case::from_toml_str(include_str!("../../../cases/wave.toml"), &set).unwrap();
         let f = case.flume.clone().unwrap();
-        let w = build(&case).unwrap();
+        let w = build::<2>(&case).unwrap();
         let p = &w.state.particles;
         let dx = case.particles.spacing;
         let th = f.slope.atan();

@@ -15,7 +15,7 @@ fn wave_case(overrides: &[&str]) -> Case {
 fn the_flume_is_filled_above_the_bed_and_right_of_the_piston() {
     let case = wave_case(&[]);
     let f = case.flume.clone().unwrap();
-    let w = build(&case).unwrap();
+    let w = build::<2>(&case).unwrap();
     let p = &w.state.particles;
     let dx = case.particles.spacing;
     let mut n = 0;
@@ -53,7 +53,7 @@ fn a_stream_function_piston_moves_with_its_design() {
     let (_, d, _) = case.wave_design().unwrap();
     let nl = d.nonlinear.expect("a stream-function design");
     assert!(d.stroke < 0.8 * nl.linear_stroke && nl.wavelength > d.wavelength, "{d:?}");
-    let w = build(&case).unwrap();
+    let w = build::<2>(&case).unwrap();
     let m = &w.wall.motions[0].1;
     let n = 2700;
     let (mut lo, mut hi, mut forward, mut vmax, mut vmin) = (f64::INFINITY, f64::NEG_INFINITY, 0, 0.0f64, 0.0f64);
@@ -73,11 +73,11 @@ fn a_stream_function_piston_moves_with_its_design() {
 
 #[test]
 fn a_breaker_bump_raises_the_bed_and_displaces_water() {
-    let plain = build(&wave_case(&["particles.spacing=0.02"])).unwrap();
+    let plain = build::<2>(&wave_case(&["particles.spacing=0.02"])).unwrap();
     let case = wave_case(&["particles.spacing=0.02", "flume.breaker={x = 2.0, height = 0.06, width = 0.6}"]);
     let f = case.flume.clone().unwrap();
     assert!((f.bed(2.0) - 0.06).abs() < 1e-12 && f.bed(1.7) < 1e-12 && f.bed(2.3) < 1e-12);
-    let bump = build(&case).unwrap();
+    let bump = build::<2>(&case).unwrap();
     let p = &bump.state.particles;
     assert!((0..p.len()).filter(|&i| p.kind[i] == Kind::Fluid).all(|i| p.pos[i][1] > f.bed(p.pos[i][0])));
     // cos² bump: area height · width / 2 = 0.018 m² = 45 particles at dx = 0.02
@@ -125,7 +125,7 @@ fn paddle_force_and_work_balance_the_water() {
         cfl = 0.25
     "#;
     let case = Case::from_toml_str(text, &[]).unwrap();
-    let mut w = build(&case).unwrap();
+    let mut w = build::<2>(&case).unwrap();
     w.evaluate();
     let thrust: f64 = w.rates.momentum.iter().map(|m| m.paddle_force[0]).sum();
     let hydro = 0.5 * 1000.0 * 9.81 * 0.1 * 0.1;
@@ -166,7 +166,7 @@ fn stress_powers_cancel_inside_a_body() {
         end = 1.0
     "#;
     let case = Case::from_toml_str(text, &[]).unwrap();
-    let mut w = build(&case).unwrap();
+    let mut w = build::<2>(&case).unwrap();
     let tau = 2.0 * std::f64::consts::PI / 0.2;
     for i in 0..w.state.particles.len() {
         let x = w.state.particles.pos[i];
@@ -193,7 +193,7 @@ fn stress_powers_cancel_inside_a_body() {
 #[test]
 fn gauges_read_the_still_water_level_and_follow_small_changes() {
     let case = wave_case(&[]);
-    let mut w = build(&case).unwrap();
+    let mut w = build::<2>(&case).unwrap();
     w.evaluate();
     let (lo, hi) = (case.domain.min[1], case.domain.max[1]);
     let dx = case.particles.spacing;

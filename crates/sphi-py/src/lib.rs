@@ -468,7 +468,7 @@ fn case_particles<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDic
         Some(f) => Some(sphi_cli::initial::load(std::path::Path::new(f)).map_err(case_err)?),
         None => None,
     };
-    let w = sphi_core::setup::build_with(&case, init.as_ref()).map_err(case_err)?;
+    let w = sphi_core::setup::build_with::<2>(&case, init.as_ref()).map_err(case_err)?;
     let p = &w.state.particles;
     let fluid: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i].is_fluid()).collect();
     let n = fluid.len();

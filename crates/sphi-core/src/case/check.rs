@@ -35,3 +35,14 @@ pub(crate) fn nonneg(key: &str, v: f64) -> Result<(), CaseError> {
 pub(crate) fn yes() -> bool {
     true
 }
+
+/// A point or vector of the case's dimension: `dim` finite components.
+pub(crate) fn components(key: &str, v: &[f64], dim: usize) -> Result<(), CaseError> {
+    if v.len() != dim {
+        return Err(invalid(key, format!("needs {dim} components (dim = {dim}), got {}", v.len())));
+    }
+    for &x in v {
+        finite(key, x)?;
+    }
+    Ok(())
+}

@@ -10,9 +10,9 @@ use serde::{Deserialize, Serialize};
 #[serde(deny_unknown_fields)]
 pub struct ControlVolume {
     /// lower-left corner of Ω_b (m)
-    pub min: [f64; 2],
+    pub min: Vec<f64>,
     /// upper-right corner of Ω_b (m)
-    pub max: [f64; 2],
+    pub max: Vec<f64>,
     /// height S swept by a converter's blades (m; the area per metre of crest in 2D) for (8.1)
     #[serde(default)]
     pub swept_height: Option<f64>,
@@ -20,10 +20,10 @@ pub struct ControlVolume {
 
 impl ControlVolume {
     /// A finite box with max > min, a positive swept height.
-    pub(crate) fn validate(&self) -> Result<(), CaseError> {
-        for k in 0..2 {
-            finite("control_volume.min", self.min[k])?;
-            finite("control_volume.max", self.max[k])?;
+    pub(crate) fn validate(&self, dim: usize) -> Result<(), CaseError> {
+        components("control_volume.min", &self.min, dim)?;
+        components("control_volume.max", &self.max, dim)?;
+        for k in 0..dim {
             if self.max[k] <= self.min[k] {
                 return Err(invalid("control_volume.max", "must exceed min on every axis"));
             }

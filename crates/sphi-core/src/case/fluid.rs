@@ -14,17 +14,17 @@ pub enum InitialPressure {
     Hydrostatic,
 }
 
-/// `[[fluid]]`: a rectangle of fluid particles on the lattice domain.min + (i + ½)Δx.
+/// `[[fluid]]`: a rectangle (a box in 3D) of fluid particles on the lattice domain.min + (i + ½)Δx.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FluidBlock {
-    /// lower-left corner (m)
-    pub min: [f64; 2],
-    /// upper-right corner (m)
-    pub max: [f64; 2],
-    /// initial velocity (m/s)
+    /// lower corner (m)
+    pub min: Vec<f64>,
+    /// upper corner (m)
+    pub max: Vec<f64>,
+    /// initial velocity (m/s; default at rest)
     #[serde(default)]
-    pub velocity: [f64; 2],
+    pub velocity: Vec<f64>,
     /// integer tracer written to every snapshot (±1 marks the two bodies of the mixing
     /// diagnostics, 8.4)
     #[serde(default)]
@@ -43,10 +43,10 @@ impl FluidBlock {
     pub(crate) fn validate(&self, b: usize, case: &Case) -> Result<(), CaseError> {
         let (f, d, dx) = (self, &case.domain, case.particles.spacing);
         let key = format!("fluid[{b}]");
-        for k in 0..2 {
-            finite(&format!("{key}.min"), f.min[k])?;
-            finite(&format!("{key}.max"), f.max[k])?;
-            finite(&format!("{key}.velocity"), f.velocity[k])?;
+        components(&format!("{key}.min"), &f.min, case.dim)?;
+        components(&format!("{key}.max"), &f.max, case.dim)?;
+        components(&format!("{key}.velocity"), &f.velocity, case.dim)?;
+        for k in 0..case.dim {
             if f.max[k] <= f.min[k] {
                 return Err(invalid(format!("{key}.max"), "must exceed min on every axis (empty block)"));
             }
@@ -54,7 +54,7 @@ impl FluidBlock {
                 return Err(invalid(key.clone(), format!("block {:?}–{:?} lies outside the domain {:?}–{:?}", f.min, f.max, d.min, d.max)));
             }
         }
-        if (f.max[0] - f.min[0]) < dx || (f.max[1] - f.min[1]) < dx {
+        if (0..case.dim).any(|k| f.max[k] - f.min[k] < dx) {
             return Err(invalid(key, format!("block is thinner than one particle spacing ({dx})")));
         }
         Ok(())

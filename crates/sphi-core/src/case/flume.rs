@@ -56,7 +56,7 @@ impl Flume {
 
     /// The bed as a polyline (solid below): vertices at the start, the toe, the end, and
     /// every Δx/2 over the bump.
-    pub fn bed_points(&self, dx: f64) -> Vec<[f64; 2]> {
+    pub fn bed_points(&self, dx: f64) -> Vec<Vec<f64>> {
         let mut xs = vec![self.start, self.toe, self.end];
         if let Some(b) = &self.breaker {
             let n = ((b.width / (0.5 * dx)).ceil() as usize).max(8);
@@ -67,7 +67,7 @@ impl Flume {
         xs.retain(|x| *x >= self.start && *x <= self.end);
         xs.sort_by(|a, b| a.total_cmp(b));
         xs.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
-        xs.iter().map(|&x| [x, self.bed(x)]).collect()
+        xs.iter().map(|&x| vec![x, self.bed(x)]).collect()
     }
 }
 

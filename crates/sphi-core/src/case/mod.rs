@@ -40,7 +40,7 @@ pub use probe::{Probe, ProbeKind};
 pub use sph::{Divergence, FallbackPair, Motion, ShiftingFreeSurface, ShiftingVelocity, Sph};
 pub use time::{Integrator, Time};
 pub use viscosity::{ViscousOperator, Viscosity};
-pub use wall::{MotionKind, PistonProfile, Wall, WallMotion, WallSide};
+pub use wall::{BoxSolid, MotionKind, PistonProfile, Wall, WallBox, WallMotion, WallSide};
 
 use keys::{line_of, located, one_line};
 use serde::{Deserialize, Serialize};
@@ -83,7 +83,8 @@ pub struct Case {
     /// run name (default: the file name)
     #[serde(default)]
     pub name: Option<String>,
-    /// space dimensions (2)
+    /// space dimensions: 2 (default) or 3; every point and vector key has this many
+    /// components (the vertical is the last axis: y in 2D, z in 3D)
     #[serde(default = "two")]
     pub dim: usize,
     /// `[domain]`: the bounding box and periodic axes
@@ -161,8 +162,38 @@ impl Case {
                 None => msg,
             }
         })?;
+        let mut case = case;
+        case.fill_dimension_defaults();
         case.validate().map_err(|e| locate(text, e))?;
         Ok(case)
+    }
+
+    /// The vector keys a case may leave out, filled for its dimension: no periodic axis,
+    /// gravity 9.81 m/s² down the last axis, no body force, blocks at rest, pistons along +x.
+    /// (A key given with the wrong number of components is left for [`Case::validate`].)
+    pub fn fill_dimension_defaults(&mut self) {
+        let dim = self.dim;
+        if !(2..=3).contains(&dim) {
+            return;
+        }
+        let fill = |v: &mut Vec<f64>, f: &dyn Fn(usize) -> f64| {
+            if v.is_empty() {
+                *v = (0..dim).map(f).collect();
+            }
+        };
+        if self.domain.periodic.is_empty() {
+            self.domain.periodic = vec![false; dim];
+        }
+        fill(&mut self.physics.gravity, &|k| if k + 1 == dim { -physics::G } else { 0.0 });
+        fill(&mut self.physics.body_force, &|_| 0.0);
+        for f in &mut self.fluid {
+            fill(&mut f.velocity, &|_| 0.0);
+        }
+        for w in &mut self.wall {
+            if let Some(m) = &mut w.motion {
+                fill(&mut m.direction, &|k| if k == 0 { 1.0 } else { 0.0 });
+            }
+        }
     }
 
     /// The case as TOML text.
@@ -172,10 +203,24 @@ impl Case {
 
     /// Check every value, table by table; errors name the key.
     pub fn validate(&self) -> Result<(), CaseError> {
-        if self.dim != 2 {
-            return Err(invalid("dim", format!("only 2 is supported, got {}", self.dim)));
+        if !(2..=3).contains(&self.dim) {
+            return Err(invalid("dim", format!("must be 2 or 3, got {}", self.dim)));
         }
-        self.domain.validate()?;
+        if self.dim == 3 {
+            // what is not built in 3D yet (issue 30) is an error, not a silent 2D run
+            let two_d_only = [
+                ("flume", self.flume.is_some()),
+                ("mixing", self.mixing.is_some()),
+                ("control_volume", self.control_volume.is_some()),
+                ("initial.file", self.initial.file.is_some()),
+                ("initial.field", self.initial.field.is_some()),
+                ("boundary.layout", self.boundary.layout == BoundaryLayout::Rows),
+            ];
+            if let Some((key, _)) = two_d_only.iter().find(|(_, set)| *set) {
+                return Err(invalid(*key, "is implemented in 2D only so far (dim = 3)"));
+            }
+        }
+        self.domain.validate(self.dim)?;
         self.particles.validate(self)?;
         self.domain.validate_periodic(self.particles.spacing)?;
         if let Some(f) = &self.flume {
@@ -185,10 +230,10 @@ impl Case {
             m.validate(self)?;
         }
         if let Some(cv) = &self.control_volume {
-            cv.validate()?;
+            cv.validate(self.dim)?;
         }
         self.initial.validate(self)?;
-        self.physics.validate_forcing()?;
+        self.physics.validate_forcing(self.dim)?;
         for (b, f) in self.fluid.iter().enumerate() {
             f.validate(b, self)?;
         }
@@ -225,7 +270,7 @@ impl Case {
         if m.kind != MotionKind::Piston {
             return None;
         }
-        let g = self.physics.gravity[0].hypot(self.physics.gravity[1]);
+        let g = self.physics.g();
         let depth = m.depth.or(self.flume.as_ref().map(|f| f.depth))?;
         let d = crate::waves::wavemaker::WaveDesign::new(m.period?, depth, m.height, m.stroke, g, self.physics.rho0);
         match m.profile {
@@ -243,11 +288,11 @@ impl Case {
     pub fn walls_and_fluid(&self) -> (Vec<Wall>, Vec<FluidBlock>) {
         let (mut walls, mut fluid) = (self.wall.clone(), self.fluid.clone());
         if let Some(f) = &self.flume {
-            walls.push(Wall { points: f.bed_points(self.particles.spacing), solid: WallSide::Right, layers: None, motion: None });
+            walls.push(Wall { points: f.bed_points(self.particles.spacing), shape_box: None, solid: WallSide::Right, layers: None, motion: None });
             fluid.push(FluidBlock {
-                min: [f.start, 0.0],
-                max: [f.end, f.depth],
-                velocity: [0.0, 0.0],
+                min: vec![f.start, 0.0],
+                max: vec![f.end, f.depth],
+                velocity: vec![0.0, 0.0],
                 flag: f.flag,
                 initial_pressure: InitialPressure::Hydrostatic,
                 trim: true,

@@ -22,16 +22,16 @@ pub struct Physics {
     /// C_P/C_V in (2.32)/(5.30)
     #[serde(default = "one")]
     pub heat_capacity_ratio: f64,
-    /// gravitational acceleration g (m/s²)
-    #[serde(default = "d_gravity")]
-    pub gravity: [f64; 2],
+    /// gravitational acceleration g (m/s²; default 9.81 down the last axis: y in 2D, z in 3D)
+    #[serde(default)]
+    pub gravity: Vec<f64>,
     /// a constant acceleration in addition to gravity (m/s²), e.g. to drive a channel flow
     #[serde(default)]
-    pub body_force: [f64; 2],
-    /// a time-dependent acceleration added to `body_force`: rows [t, a_x, a_y], t
+    pub body_force: Vec<f64>,
+    /// a time-dependent acceleration added to `body_force`: rows [t, a_x, a_y(, a_z)], t
     /// increasing, interpolated linearly and held at the end values outside the table
     #[serde(default)]
-    pub body_force_table: Vec<[f64; 3]>,
+    pub body_force_table: Vec<Vec<f64>>,
     /// sound speed c (m/s); or give `mach` and `u_ref` (2.40): c = u_ref / mach
     #[serde(default)]
     pub c: Option<f64>,
@@ -51,8 +51,8 @@ impl Default for Physics {
             alpha: 0.0,
             gamma: d_gamma(),
             heat_capacity_ratio: 1.0,
-            gravity: d_gravity(),
-            body_force: [0.0; 2],
+            gravity: Vec::new(),
+            body_force: Vec::new(),
             body_force_table: Vec::new(),
             c: None,
             mach: None,
@@ -73,21 +73,28 @@ fn d_gamma() -> f64 {
 fn one() -> f64 {
     1.0
 }
-fn d_gravity() -> [f64; 2] {
-    [0.0, -9.81]
-}
+/// Standard gravity (m/s²), down the last axis by default.
+pub(crate) const G: f64 = 9.81;
 
 impl Physics {
+    /// |g| (m/s²).
+    pub fn g(&self) -> f64 {
+        self.gravity.iter().map(|x| x * x).sum::<f64>().sqrt()
+    }
+
     /// The body force and its table: finite, the table's times increasing (checked before the
     /// geometry, which a piston's stream-function design reads).
-    pub(crate) fn validate_forcing(&self) -> Result<(), CaseError> {
-        for k in 0..2 {
-            finite("physics.body_force", self.body_force[k])?;
-        }
+    pub(crate) fn validate_forcing(&self, dim: usize) -> Result<(), CaseError> {
+        components("physics.gravity", &self.gravity, dim)?;
+        components("physics.body_force", &self.body_force, dim)?;
         let table = &self.body_force_table;
         for (r, row) in table.iter().enumerate() {
+            let key = format!("physics.body_force_table[{r}]");
+            if row.len() != dim + 1 {
+                return Err(invalid(key, format!("a row is [t, a_x, …]: {} numbers (dim = {dim}), got {}", dim + 1, row.len())));
+            }
             for v in row {
-                finite(&format!("physics.body_force_table[{r}]"), *v)?;
+                finite(&key, *v)?;
             }
             if r > 0 && row[0] <= table[r - 1][0] {
                 return Err(invalid(format!("physics.body_force_table[{r}]"), "times must increase from row to row"));
@@ -104,8 +111,6 @@ impl Physics {
         nonneg("physics.alpha", ph.alpha)?;
         nonneg("physics.gamma", ph.gamma)?;
         positive("physics.heat_capacity_ratio", ph.heat_capacity_ratio)?;
-        finite("physics.gravity", ph.gravity[0])?;
-        finite("physics.gravity", ph.gravity[1])?;
         match (ph.c, ph.mach, ph.u_ref) {
             (Some(c), None, None) => positive("physics.c", c)?,
             (None, Some(m), Some(u)) => {

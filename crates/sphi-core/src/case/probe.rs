@@ -1,6 +1,6 @@
 //! `[[probe]]`: point, wall, gauge and front probes.
 
-use super::{invalid, Case, CaseError};
+use super::{check::components, invalid, Case, CaseError};
 use serde::{Deserialize, Serialize};
 
 /// What a probe measures.
@@ -28,13 +28,13 @@ pub struct Probe {
     pub kind: ProbeKind,
     /// point probe position (m)
     #[serde(default)]
-    pub at: Option<[f64; 2]>,
+    pub at: Option<Vec<f64>>,
     /// wall probe segment: its first end (m)
     #[serde(default)]
-    pub from: Option<[f64; 2]>,
+    pub from: Option<Vec<f64>>,
     /// wall probe segment: its other end (m)
     #[serde(default)]
-    pub to: Option<[f64; 2]>,
+    pub to: Option<Vec<f64>>,
     /// gauge abscissa (m)
     #[serde(default)]
     pub x: Option<f64>,
@@ -45,17 +45,23 @@ impl Probe {
     pub(crate) fn validate(&self, k: usize, case: &Case) -> Result<(), CaseError> {
         let (p, d) = (self, &case.domain);
         let key = format!("probe[{k}]");
-        let inside = |x: [f64; 2]| x[0] >= d.min[0] && x[0] <= d.max[0] && x[1] >= d.min[1] && x[1] <= d.max[1];
+        let inside = |x: &[f64]| (0..case.dim).all(|a| x[a] >= d.min[a] && x[a] <= d.max[a]);
+        if case.dim != 2 && p.kind != ProbeKind::Point {
+            return Err(invalid(format!("{key}.kind"), "only point probes are implemented in 3D so far"));
+        }
         match p.kind {
             ProbeKind::Point => {
-                let a = p.at.ok_or_else(|| invalid(format!("{key}.at"), "a point probe needs `at`"))?;
+                let a = p.at.as_deref().ok_or_else(|| invalid(format!("{key}.at"), "a point probe needs `at`"))?;
+                components(&format!("{key}.at"), a, case.dim)?;
                 if !inside(a) {
                     return Err(invalid(format!("{key}.at"), format!("{a:?} is outside the domain")));
                 }
             }
             ProbeKind::Wall => {
-                let f = p.from.ok_or_else(|| invalid(format!("{key}.from"), "a wall probe needs `from` and `to`"))?;
-                let t = p.to.ok_or_else(|| invalid(format!("{key}.to"), "a wall probe needs `from` and `to`"))?;
+                let f = p.from.as_deref().ok_or_else(|| invalid(format!("{key}.from"), "a wall probe needs `from` and `to`"))?;
+                let t = p.to.as_deref().ok_or_else(|| invalid(format!("{key}.to"), "a wall probe needs `from` and `to`"))?;
+                components(&format!("{key}.from"), f, case.dim)?;
+                components(&format!("{key}.to"), t, case.dim)?;
                 if !inside(f) || !inside(t) {
                     return Err(invalid(key, "segment outside the domain"));
                 }

@@ -14,12 +14,68 @@ pub enum WallSide {
     Right,
 }
 
-/// `[[wall]]`: a polyline wall, its boundary particles on the solid side.
+/// Which side of a box wall is solid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum BoxSolid {
+    /// a container: the solid lies outside the box, the fluid inside (default)
+    #[default]
+    Outside,
+    /// an obstacle: the solid fills the box
+    Inside,
+}
+
+/// A box wall: an axis-aligned container (some faces open) or obstacle, in 2D or 3D.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallBox {
+    /// lower corner (m)
+    pub min: Vec<f64>,
+    /// upper corner (m)
+    pub max: Vec<f64>,
+    /// outside (a container, default) or inside (an obstacle)
+    #[serde(default)]
+    pub solid: BoxSolid,
+    /// a container's faces that have no wall: "-x", "+x", "-y", "+y", "-z", "+z" (a tank
+    /// open at the top: ["+z"] in 3D, ["+y"] in 2D)
+    #[serde(default)]
+    pub open: Vec<String>,
+}
+
+impl WallBox {
+    /// The faces named in `open`, as (axis, upper side) pairs.
+    pub fn open_faces(&self) -> Vec<(usize, bool)> {
+        self.open.iter().filter_map(|f| face(f)).collect()
+    }
+}
+
+/// "-x" → (0, false), "+z" → (2, true).
+fn face(name: &str) -> Option<(usize, bool)> {
+    let mut c = name.chars();
+    let upper = match c.next()? {
+        '+' => true,
+        '-' => false,
+        _ => return None,
+    };
+    let axis = match (c.next()?, c.next()) {
+        ('x', None) => 0,
+        ('y', None) => 1,
+        ('z', None) => 2,
+        _ => return None,
+    };
+    Some((axis, upper))
+}
+
+/// `[[wall]]`: a polyline (2D) or box wall, its boundary particles on the solid side.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Wall {
-    /// polyline vertices (m), at least two
-    pub points: Vec<[f64; 2]>,
+    /// polyline vertices (m), at least two (2D)
+    #[serde(default)]
+    pub points: Vec<Vec<f64>>,
+    /// a box instead of a polyline: container or obstacle (2D or 3D)
+    #[serde(default, rename = "box")]
+    pub shape_box: Option<WallBox>,
     /// which side of the direction of travel is solid (default right: a tank drawn
     /// counter-clockwise … down the left wall, along the bottom, up the right wall)
     #[serde(default)]
@@ -77,19 +133,15 @@ pub struct WallMotion {
     /// piston: `cosine` (8.6), `sine` (8.3) or `stream-function` (a nonlinear wave's motion)
     #[serde(default)]
     pub profile: PistonProfile,
-    /// piston: direction of the stroke
-    #[serde(default = "d_direction")]
-    pub direction: [f64; 2],
+    /// piston: direction of the stroke (default +x)
+    #[serde(default)]
+    pub direction: Vec<f64>,
     /// table: times (s), increasing
     #[serde(default)]
     pub t: Vec<f64>,
     /// table: displacement from the initial position at each time (m)
     #[serde(default)]
-    pub x: Vec<[f64; 2]>,
-}
-
-fn d_direction() -> [f64; 2] {
-    [1.0, 0.0]
+    pub x: Vec<Vec<f64>>,
 }
 
 impl Wall {
@@ -97,12 +149,15 @@ impl Wall {
     pub(crate) fn validate(&self, w: usize, case: &Case) -> Result<(), CaseError> {
         let wall = self;
         let key = format!("wall[{w}].points");
-        if wall.points.len() < 2 {
-            return Err(invalid(key, "a wall needs at least two points"));
+        match (&wall.shape_box, wall.points.is_empty()) {
+            (Some(b), true) => b.validate(&format!("wall[{w}].box"), case)?,
+            (Some(_), false) => return Err(invalid(key, "give `points` (a polyline) or `box`, not both")),
+            (None, _) if case.dim != 2 => return Err(invalid(key, "polyline walls are 2D: in 3D give a `box`")),
+            (None, _) if wall.points.len() < 2 => return Err(invalid(key, "a wall needs at least two points (or a `box`)")),
+            (None, _) => {}
         }
         for p in &wall.points {
-            finite(&key, p[0])?;
-            finite(&key, p[1])?;
+            components(&key, p, 2)?;
         }
         for s in wall.points.windows(2) {
             if (s[0][0] - s[1][0]).hypot(s[0][1] - s[1][1]) < 1e-12 {
@@ -145,15 +200,14 @@ impl WallMotion {
                 };
                 if m.profile == PistonProfile::StreamFunction {
                     let h = m.height.ok_or_else(|| invalid(format!("{key}.stroke"), "profile = \"stream-function\" designs the stroke from the target `height`; give `height`"))?;
-                    let g = case.physics.gravity[0].hypot(case.physics.gravity[1]);
+                    let g = case.physics.g();
                     // (a bad gravity is reported later, under its own key)
                     if g.is_finite() && g > 0.0 {
                         crate::waves::stream_function::StreamWave::solve(t, depth, h, g, crate::waves::wavemaker::STREAM_MODES).map_err(|e| invalid(format!("{key}.height"), e.to_string()))?;
                     }
                 }
-                finite(&format!("{key}.direction"), m.direction[0])?;
-                finite(&format!("{key}.direction"), m.direction[1])?;
-                if m.direction[0].hypot(m.direction[1]) < 1e-12 {
+                components(&format!("{key}.direction"), &m.direction, case.dim)?;
+                if m.direction.iter().map(|x| x * x).sum::<f64>().sqrt() < 1e-12 {
                     return Err(invalid(format!("{key}.direction"), "must not be zero"));
                 }
                 if !m.t.is_empty() || !m.x.is_empty() {
@@ -166,8 +220,7 @@ impl WallMotion {
                 }
                 for (r, (t, x)) in m.t.iter().zip(&m.x).enumerate() {
                     finite(&format!("{key}.t"), *t)?;
-                    finite(&format!("{key}.x"), x[0])?;
-                    finite(&format!("{key}.x"), x[1])?;
+                    components(&format!("{key}.x"), x, case.dim)?;
                     if r > 0 && *t <= m.t[r - 1] {
                         return Err(invalid(format!("{key}.t"), "times must increase"));
                     }
@@ -176,6 +229,28 @@ impl WallMotion {
                     return Err(invalid(format!("{key}.kind"), "period/height/stroke/depth belong to kind = \"piston\""));
                 }
             }
+        }
+        Ok(())
+    }
+}
+
+impl WallBox {
+    /// Finite corners of the case's dimension, max > min, open faces named as "+z" on the
+    /// case's axes (a container only).
+    fn validate(&self, key: &str, case: &Case) -> Result<(), CaseError> {
+        components(&format!("{key}.min"), &self.min, case.dim)?;
+        components(&format!("{key}.max"), &self.max, case.dim)?;
+        if (0..case.dim).any(|k| self.max[k] <= self.min[k]) {
+            return Err(invalid(format!("{key}.max"), "must exceed min on every axis"));
+        }
+        for f in &self.open {
+            match face(f) {
+                Some((axis, _)) if axis < case.dim => {}
+                _ => return Err(invalid(format!("{key}.open"), format!("`{f}` is not a face: use \"-x\", \"+x\", \"-y\", \"+y\"{}", if case.dim == 3 { ", \"-z\", \"+z\"" } else { "" }))),
+            }
+        }
+        if self.solid == BoxSolid::Inside && !self.open.is_empty() {
+            return Err(invalid(format!("{key}.open"), "an obstacle (solid = \"inside\") has no open faces"));
         }
         Ok(())
     }

@@ -41,7 +41,7 @@ pub struct Mixing {
 /// dominate the mean (docs/THEORY.md, "Gates and mixing"). A sum of the normals
 /// instead (the mean normal) would give the chord from the interface's lowest to its highest
 /// end, which a thin layer riding on top dominates.
-pub fn mixing(world: &World<2>, cell: f64) -> Mixing {
+pub fn mixing<const D: usize>(world: &World<D>, cell: f64) -> Mixing {
     let pt = &world.state.particles;
     let body = |i: usize| pt.kind[i].is_fluid() && (pt.flag[i] == 1 || pt.flag[i] == -1);
     let mut out = Mixing { interface: vec![0; pt.len()], ..Default::default() };
@@ -64,7 +64,7 @@ pub fn mixing(world: &World<2>, cell: f64) -> Mixing {
         free(i) && world.neighbours.of(i).iter().any(|&j| body(j as usize) && pt.flag[j as usize] != pt.flag[i] && free(j as usize))
     };
     for i in (0..pt.len()).filter(|&i| out.interface[i] == 1 && counts(i)) {
-        let (mut g, mut m) = (Vector::<2>::zeros(), nalgebra::Matrix2::<f64>::zeros());
+        let (mut g, mut m) = (Vector::<D>::zeros(), crate::passes::rates::Matrix::<D>::zeros());
         for &j in world.neighbours.of(i) {
             let j = j as usize;
             if !body(j) {

@@ -113,7 +113,7 @@ pub fn power_balance<const D: usize>(world: &World<D>, only_psi: bool) -> PowerB
 
 /// The accessible power (8.1) P = ½ ρ0 S |ū|³ of the water inside the box [lo, hi] now,
 /// ū the mass-weighted mean horizontal velocity there (0 with no water inside).
-pub fn accessible_power<const D: usize>(world: &World<D>, lo: &[f64; D], hi: &[f64; D], swept: f64) -> f64 {
+pub fn accessible_power<const D: usize>(world: &World<D>, lo: &[f64], hi: &[f64], swept: f64) -> f64 {
     let pt = &world.state.particles;
     let (mut m, mut mu) = (0.0, 0.0);
     for i in 0..pt.len() {

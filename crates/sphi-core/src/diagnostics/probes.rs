@@ -9,7 +9,7 @@ use crate::world::World;
 /// reach (the point is dry). Boundary particles count only when they carry the fluid's
 /// pressure (`boundary.pressure = "extrapolated"`): with "none" their p = 0 is a convention,
 /// not a pressure, and would pull the reading towards zero next to a wall.
-pub fn pressure_at(world: &World<2>, x: &Vector<2>) -> f64 {
+pub fn pressure_at<const D: usize>(world: &World<D>, x: &Vector<D>) -> f64 {
     let pt = &world.state.particles;
     let h = world.scheme.h;
     let r = world.radius();
@@ -42,7 +42,7 @@ pub fn pressure_at(world: &World<2>, x: &Vector<2>) -> f64 {
 /// Fluid "fraction" Σ_fluid w_h(x − x_j) dΩ_j normalised by h^{−ν} (≈ 1 inside the fluid
 /// for a full support, 0 outside), over the candidate particles `js` in increasing order
 /// (the sum over all particles when the candidates hold every one within reach).
-fn fluid_fraction(world: &World<2>, x: &Vector<2>, js: impl Iterator<Item = usize>) -> f64 {
+fn fluid_fraction<const D: usize>(world: &World<D>, x: &Vector<D>, js: impl Iterator<Item = usize>) -> f64 {
     let pt = &world.state.particles;
     let h = world.scheme.h;
     let r = world.radius();
@@ -54,28 +54,28 @@ fn fluid_fraction(world: &World<2>, x: &Vector<2>, js: impl Iterator<Item = usiz
         let d = world.periodic.displacement(x, &pt.pos[j]);
         let dn = d.norm();
         if dn < r {
-            s += world.table.eval(dn / h).w / (h * h) * pt.mass[j] / pt.rho[j];
+            s += world.table.eval(dn / h).w / crate::setup::cell_mass::<D>(1.0, h) * pt.mass[j] / pt.rho[j];
         }
     }
     s
 }
 
-/// Free-surface elevation at x: the highest y where the fluid fraction reaches ½, scanned
+/// Free-surface elevation at x (2D): the highest y where the fluid fraction reaches ½, scanned
 /// down from the top in steps of Δx/4 (so isolated splash particles above do not count
 /// unless they form a full layer) and interpolated linearly within the last step.
-pub fn surface_elevation(world: &World<2>, x: f64, ytop: f64, ybottom: f64) -> f64 {
+pub fn surface_elevation<const D: usize>(world: &World<D>, x: f64, ytop: f64, ybottom: f64) -> f64 {
     let step = 0.25 * world.scheme.dx;
     // the fluid particles within reach of the vertical line through x: the scan's samples
     // see no others (a column instead of every particle at each of the samples)
     let r = world.radius();
     let pt = &world.state.particles;
     let column: Vec<usize> = (0..pt.len())
-        .filter(|&j| pt.kind[j].is_fluid() && world.periodic.displacement(&Vector::<2>::new(x, pt.pos[j][1]), &pt.pos[j])[0].abs() < r)
+        .filter(|&j| pt.kind[j].is_fluid() && world.periodic.displacement(&crate::setup::planar::<D>(x, pt.pos[j][1]), &pt.pos[j])[0].abs() < r)
         .collect();
     let mut y = ytop;
     let mut above = 0.0;
     while y >= ybottom {
-        let f = fluid_fraction(world, &Vector::<2>::new(x, y), column.iter().copied());
+        let f = fluid_fraction(world, &crate::setup::planar::<D>(x, y), column.iter().copied());
         if f >= 0.5 {
             // the ½ crossing between this sample and the one above, linearly: the
             // elevation then varies continuously with the particles, not in steps of Δx/4
@@ -87,18 +87,14 @@ pub fn surface_elevation(world: &World<2>, x: f64, ytop: f64, ybottom: f64) -> f
     f64::NAN
 }
 
-/// The value of a probe now.
-pub fn sample(world: &World<2>, probe: &Probe, domain_min: [f64; 2], domain_max: [f64; 2]) -> f64 {
+/// The value of a probe now (3D: point probes; the case refuses the others).
+pub fn sample<const D: usize>(world: &World<D>, probe: &Probe, domain_min: &[f64], domain_max: &[f64]) -> f64 {
+    let at = |v: &Option<Vec<f64>>| v.as_deref().map_or(Vector::<D>::zeros(), crate::scheme::vector::<D>);
     match probe.kind {
-        ProbeKind::Point => {
-            let a = probe.at.unwrap_or([0.0, 0.0]);
-            pressure_at(world, &Vector::<2>::new(a[0], a[1]))
-        }
+        ProbeKind::Point => pressure_at(world, &at(&probe.at)),
         ProbeKind::Wall => {
             // average over 11 points of the segment; dry points count as zero (atmospheric) pressure
-            let f = probe.from.unwrap_or([0.0, 0.0]);
-            let t = probe.to.unwrap_or([0.0, 0.0]);
-            let (a, b) = (Vector::<2>::new(f[0], f[1]), Vector::<2>::new(t[0], t[1]));
+            let (a, b) = (at(&probe.from), at(&probe.to));
             let vals: Vec<f64> = (0..11).map(|k| pressure_at(world, &(a + (b - a) * (k as f64 / 10.0)))).collect();
             let wet: Vec<f64> = vals.into_iter().filter(|v| v.is_finite()).collect();
             if wet.is_empty() {
@@ -117,7 +113,7 @@ pub fn sample(world: &World<2>, probe: &Probe, domain_min: [f64; 2], domain_max:
 /// with no gap wider than 2Δx between neighbours in x. A splash droplet ahead of the front
 /// is more than 2Δx away and does not count; a jet still attached to the body does.
 /// NaN without fluid.
-pub fn front(world: &World<2>, start: Option<f64>) -> f64 {
+pub fn front<const D: usize>(world: &World<D>, start: Option<f64>) -> f64 {
     let pt = &world.state.particles;
     let mut xs: Vec<f64> = (0..pt.len()).filter(|&i| pt.kind[i].is_fluid()).map(|i| pt.pos[i][0]).collect();
     if xs.is_empty() {

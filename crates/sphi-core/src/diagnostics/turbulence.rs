@@ -7,14 +7,25 @@ use crate::world::World;
 /// Computed at output time (they allocate; the time loop itself does not need them).
 #[derive(Clone, Debug, Default)]
 pub struct Turbulence {
-    /// ⟨H_h⟩ (4.15) as (xx, xy, yy), Pa
-    pub sgs: Vec<[f64; 3]>,
+    /// ⟨H_h⟩ (4.15), Pa: the upper triangle row by row, (xx, xy, yy) in 2D (the rest 0),
+    /// (xx, xy, xz, yy, yz, zz) in 3D; [`sgs_components`] of them
+    pub sgs: Vec<[f64; 6]>,
     /// k̃_h (4.17), m²/s²
     pub tke: Vec<f64>,
     /// ε̃_h (4.18)–(4.19), m²/s³ (W/kg)
     pub dissipation: Vec<f64>,
-    /// ω = ∂v/∂x − ∂u/∂y from the last evaluation's ∇u, 1/s
+    /// ω = ∂v/∂x − ∂u/∂y from the last evaluation's ∇u (in 3D |ω|), 1/s
     pub vorticity: Vec<f64>,
+}
+
+/// How many of [`Turbulence::sgs`]'s components a D-dimensional run has: D(D+1)/2.
+pub const fn sgs_components(d: usize) -> usize {
+    d * (d + 1) / 2
+}
+
+/// The (a, b), a ≤ b, of the SGS tensor's components, row by row.
+fn sgs_pairs<const D: usize>() -> impl Iterator<Item = (usize, usize)> {
+    (0..D).flat_map(|a| (a..D).map(move |b| (a, b)))
 }
 
 /// Run totals of [`Turbulence`]: Σ m k̃ (J), Σ m ε̃ (W) and the enstrophy power
@@ -40,13 +51,13 @@ pub struct TurbulenceTotals {
 /// (4.18) ρ̃_i ε̃_i = Σ_j ρ_j s_j w_ij dΩ_j, its filtered value.
 /// With φ = w (n = 0) r·∇w ≤ 0 and s ≥ 0: ε̃ as computed here is the (positive) rate of
 /// loss of kinetic energy; the thesis writes the sign the other way (docs/THEORY.md).
-pub fn turbulence(world: &World<2>, nu_t: Option<&[f64]>) -> Turbulence {
+pub fn turbulence<const D: usize>(world: &World<D>, nu_t: Option<&[f64]>) -> Turbulence {
     use rayon::prelude::*;
     let pt = &world.state.particles;
     let h = world.scheme.h;
     // the physical viscosity of (4.19)
     let nu = world.scheme.viscosity.map_or(0.0, |v| v.nu);
-    let inv_hd = 1.0 / (h * h);
+    let inv_hd = 1.0 / crate::setup::cell_mass::<D>(1.0, h);
     let inv_hd1 = inv_hd / h;
     let nl = &world.neighbours;
     let n = pt.len();
@@ -77,18 +88,19 @@ pub fn turbulence(world: &World<2>, nu_t: Option<&[f64]>) -> Turbulence {
             acc
         })
         .collect();
-    let per_particle: Vec<([f64; 3], f64, f64, f64)> = (0..n)
+    let per_particle: Vec<([f64; 6], f64, f64, f64)> = (0..n)
         .into_par_iter()
         .map(|i| {
             if !fluid(i) {
-                return ([0.0; 3], 0.0, 0.0, 0.0);
+                return ([0.0; 6], 0.0, 0.0, 0.0);
             }
             let ut = pt.vel_s[i];
             let self_w = w0 * pt.mass[i] / pt.rho[i];
             let du = pt.vel[i] - ut;
-            let mut hxx = pt.rho[i] * du[0] * du[0] * self_w;
-            let mut hxy = pt.rho[i] * du[0] * du[1] * self_w;
-            let mut hyy = pt.rho[i] * du[1] * du[1] * self_w;
+            let mut hh = [0.0; 6];
+            for (c, (a, b)) in sgs_pairs::<D>().enumerate() {
+                hh[c] = pt.rho[i] * du[a] * du[b] * self_w;
+            }
             let mut eps = pt.rho[i] * s[i] * self_w;
             for &j in nl.of(i) {
                 let j = j as usize;
@@ -98,13 +110,20 @@ pub fn turbulence(world: &World<2>, nu_t: Option<&[f64]>) -> Turbulence {
                 let d = world.periodic.displacement(&pt.pos[i], &pt.pos[j]);
                 let wv = world.table.eval(d.norm() / h).w * inv_hd * pt.mass[j] / pt.rho[j];
                 let du = pt.vel[j] - ut;
-                hxx += pt.rho[j] * du[0] * du[0] * wv;
-                hxy += pt.rho[j] * du[0] * du[1] * wv;
-                hyy += pt.rho[j] * du[1] * du[1] * wv;
+                for (c, (a, b)) in sgs_pairs::<D>().enumerate() {
+                    hh[c] += pt.rho[j] * du[a] * du[b] * wv;
+                }
                 eps += pt.rho[j] * s[j] * wv;
             }
-            let g = world.rates.continuity.get(i).map(|r| r.grad_u).unwrap_or_default();
-            ([hxx, hxy, hyy], 0.5 * (hxx + hyy) / pt.rho_s[i], eps / pt.rho_s[i], g[(1, 0)] - g[(0, 1)])
+            let g = world.rates.continuity.get(i).map_or_else(crate::passes::rates::Matrix::<D>::zeros, |r| r.grad_u);
+            let trace = sgs_pairs::<D>().zip(hh).filter(|((a, b), _)| a == b).fold(0.0, |t, (_, v)| t + v);
+            let omega = if D == 2 {
+                g[(1, 0)] - g[(0, 1)]
+            } else {
+                let c = |a: usize, b: usize| g[(a, b)] - g[(b, a)];
+                (c(2, 1).powi(2) + c(0, 2).powi(2) + c(1, 0).powi(2)).sqrt()
+            };
+            (hh, 0.5 * trace / pt.rho_s[i], eps / pt.rho_s[i], omega)
         })
         .collect();
     let mut t = Turbulence::default();
@@ -118,7 +137,7 @@ pub fn turbulence(world: &World<2>, nu_t: Option<&[f64]>) -> Turbulence {
 }
 
 /// The totals of [`turbulence`] over the fluid.
-pub fn turbulence_totals(world: &World<2>, t: &Turbulence) -> TurbulenceTotals {
+pub fn turbulence_totals<const D: usize>(world: &World<D>, t: &Turbulence) -> TurbulenceTotals {
     let pt = &world.state.particles;
     let mu = world.scheme.rho0 * world.scheme.viscosity.map_or(0.0, |v| v.nu);
     let mut out = TurbulenceTotals::default();

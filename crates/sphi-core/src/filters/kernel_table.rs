@@ -109,6 +109,38 @@ impl KernelTable {
         (bw, bphi)
     }
 
+    /// [`KernelTable::lattice_beta`] on the D-dimensional cubic lattice (the 2D sum itself
+    /// for D = 2, so that 2D runs keep their bits).
+    pub fn lattice_beta_in<const D: usize>(&self, h_over_dx: f64) -> (f64, f64) {
+        if D == 2 {
+            return self.lattice_beta(h_over_dx);
+        }
+        let h = h_over_dx;
+        let reach = (self.support * h).ceil() as i64 + 1;
+        let side = (2 * reach + 1) as usize;
+        let (mut bw, mut bphi) = (0.0, 0.0);
+        for k in 0..side.pow(D as u32) {
+            let (mut rest, mut r2, mut x0) = (k, 0.0, 0.0);
+            for a in 0..D {
+                let x = (rest % side) as f64 - reach as f64;
+                rest /= side;
+                r2 += x * x;
+                if a == 0 {
+                    x0 = x;
+                }
+            }
+            if r2 == 0.0 {
+                continue;
+            }
+            let r = r2.sqrt();
+            let kv = self.eval(r / h);
+            // as in 2D: ∂_x f(r_i − r_j) (x_j − x_i) summed, dΩ = Δx^D = 1, f' in h^{−D−1}
+            bw += kv.dw / h.powi(D as i32 + 1) * (-x0 / r) * x0;
+            bphi += kv.dphi / h.powi(D as i32 + 1) * (-x0 / r) * x0;
+        }
+        (bw, bphi)
+    }
+
     /// The completeness Σ_j w(|r_j|/h) dΩ of a particle on the D-dimensional square lattice
     /// of spacing Δx = h/`h_over_dx` (self included, dΩ = Δx^D): 1 in the continuum, the
     /// lattice's aliasing error otherwise (1.0022 for Wendland C2 at N_n = 40 in 2D).

@@ -1,8 +1,119 @@
-//! Wall polylines: distance, the solid side and its normal, and boundary particles in rows
-//! along a wall.
+//! Wall shapes: polylines (2D) and boxes (containers and obstacles, 2D or 3D): distance,
+//! the solid side and its normal, and boundary particles in rows along a polyline.
 
-use crate::case::WallSide;
+use crate::case::{BoxSolid, Wall, WallSide};
 use crate::particles::Vector;
+
+/// The shape of a wall: where its solid is, and the normal into it.
+pub(crate) enum Shape<const D: usize> {
+    /// a 2D polyline (its solid side left or right of the direction of travel)
+    Polyline(Polyline),
+    /// an axis-aligned box whose solid lies outside (a container; `open` faces as
+    /// (axis, upper side) have no wall) or inside (an obstacle)
+    Box { min: Vector<D>, max: Vector<D>, outside: bool, open: Vec<(usize, bool)> },
+}
+
+/// The first two components of a D-vector as a 2D one.
+fn to2<const D: usize>(x: &Vector<D>) -> Vector<2> {
+    Vector::<2>::new(x[0], x[1])
+}
+
+impl<const D: usize> Shape<D> {
+    /// A case wall's shape (the case has checked that a polyline wall is 2D).
+    pub fn of(wall: &Wall) -> Self {
+        match &wall.shape_box {
+            Some(b) => Shape::Box {
+                min: crate::scheme::vector(&b.min),
+                max: crate::scheme::vector(&b.max),
+                outside: b.solid == BoxSolid::Outside,
+                open: b.open_faces(),
+            },
+            None => Shape::Polyline(Polyline::of(&wall.points, wall.solid)),
+        }
+    }
+
+    /// The box [lo, hi] the wall's own points span (its solid lies within `thickness` of it).
+    pub fn bounds(&self) -> (Vector<D>, Vector<D>) {
+        match self {
+            Shape::Polyline(pl) => {
+                let (mut lo, mut hi) = (Vector::<D>::repeat(f64::INFINITY), Vector::<D>::repeat(f64::NEG_INFINITY));
+                for q in &pl.pts {
+                    for a in 0..2 {
+                        lo[a] = lo[a].min(q[a]);
+                        hi[a] = hi[a].max(q[a]);
+                    }
+                }
+                (lo, hi)
+            }
+            Shape::Box { min, max, .. } => (*min, *max),
+        }
+    }
+
+    /// Distance to the wall's surface.
+    pub fn distance(&self, x: &Vector<D>) -> f64 {
+        match self {
+            Shape::Polyline(pl) => pl.nearest(&to2(x)).0,
+            Shape::Box { .. } => self.solid_depth(x).map_or(f64::INFINITY, |(d, _)| d),
+        }
+    }
+
+    /// For x on the solid side: (distance to the surface, unit normal into the solid).
+    fn solid_depth(&self, x: &Vector<D>) -> Option<(f64, Vector<D>)> {
+        match self {
+            Shape::Polyline(pl) => {
+                let (d, n, rel) = pl.nearest(&to2(x));
+                (rel.dot(&n) > 1e-12).then(|| (d, Vector::<D>::from_fn(|a, _| if a < 2 { n[a] } else { 0.0 })))
+            }
+            Shape::Box { min, max, outside: true, open } => {
+                // beyond an open face there is no wall; beyond a closed one the solid, the
+                // normal along x − (its nearest point of the box)
+                let mut out = Vector::<D>::zeros();
+                for a in 0..D {
+                    if x[a] < min[a] {
+                        if open.contains(&(a, false)) {
+                            return None;
+                        }
+                        out[a] = x[a] - min[a];
+                    } else if x[a] > max[a] {
+                        if open.contains(&(a, true)) {
+                            return None;
+                        }
+                        out[a] = x[a] - max[a];
+                    }
+                }
+                let d = out.norm();
+                (d > 1e-12).then(|| (d, out / d))
+            }
+            Shape::Box { min, max, outside: false, .. } => {
+                // inside: the nearest face, the normal into the box across it
+                let mut best: Option<(f64, Vector<D>)> = None;
+                for a in 0..D {
+                    for (d, sign) in [(x[a] - min[a], 1.0), (max[a] - x[a], -1.0)] {
+                        if d <= 1e-12 {
+                            return None;
+                        }
+                        if best.as_ref().is_none_or(|b| d < b.0) {
+                            let mut n = Vector::<D>::zeros();
+                            n[a] = sign;
+                            best = Some((d, n));
+                        }
+                    }
+                }
+                best
+            }
+        }
+    }
+
+    /// Is x on the solid side, at any distance?
+    pub fn on_solid_side(&self, x: &Vector<D>) -> bool {
+        self.solid_depth(x).is_some()
+    }
+
+    /// Is x on the solid side within `thickness`? The unit normal into the solid there.
+    pub fn in_solid(&self, x: &Vector<D>, thickness: f64) -> Option<Vector<D>> {
+        self.solid_depth(x).and_then(|(d, n)| (d <= thickness).then_some(n))
+    }
+}
 
 /// Signed geometry of a wall polyline: distance to the polyline and whether a point is on
 /// its solid side (pseudo-normals at vertices).
@@ -99,28 +210,11 @@ impl Polyline {
         }
         out
     }
-
-    /// Is x on the solid side, at any distance?
-    pub fn on_solid_side(&self, x: &Vector<2>) -> bool {
-        let (_, n, rel) = self.nearest(x);
-        rel.dot(&n) > 1e-12
-    }
-
-    /// Is x on the solid side within `thickness`?
-    pub fn in_solid(&self, x: &Vector<2>, thickness: f64) -> Option<Vector<2>> {
-        let (d, n, rel) = self.nearest(x);
-        if d <= thickness && rel.dot(&n) > 1e-12 {
-            Some(n)
-        } else {
-            None
-        }
-    }
 }
-
 
 impl Polyline {
     /// A case wall's polyline.
-    pub fn of(points: &[[f64; 2]], solid: WallSide) -> Self {
+    pub fn of(points: &[Vec<f64>], solid: WallSide) -> Self {
         let side = if solid == WallSide::Right { 1.0 } else { -1.0 };
         Polyline { pts: points.iter().map(|p| Vector::<2>::new(p[0], p[1])).collect(), side }
     }

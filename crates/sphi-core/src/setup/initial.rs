@@ -101,17 +101,18 @@ impl InitialFields {
 
 /// Set the velocity, pressure and density of every fluid particle from an analytic field
 /// (the density from the closure's inverse equation of state, the mass ρ Δx²); a wave
-/// also leaves out the particles above its surface.
-pub(crate) fn apply_field(p: &mut crate::particles::Particles<2>, field: crate::case::InitialField, case: &crate::case::Case, closure: &crate::scheme::Closure) -> Result<(), CaseError> {
+/// also leaves out the particles above its surface. Both fields are 2D (the case
+/// refuses them in 3D).
+pub(crate) fn apply_field<const D: usize>(p: &mut crate::particles::Particles<D>, field: crate::case::InitialField, case: &crate::case::Case, closure: &crate::scheme::Closure) -> Result<(), CaseError> {
     use crate::case::InitialField;
     use crate::particles::Vector;
     let (d, dx, rho0) = (&case.domain, case.particles.spacing, case.physics.rho0);
     let fluid: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i].is_fluid()).collect();
-    let set = |p: &mut crate::particles::Particles<2>, i: usize, u: Vector<2>, pr: f64| {
+    let set = |p: &mut crate::particles::Particles<D>, i: usize, u: Vector<D>, pr: f64| {
         p.vel[i] = u;
         p.p[i] = pr;
         p.rho[i] = closure.density_of(pr);
-        p.mass[i] = p.rho[i] * dx * dx;
+        p.mass[i] = super::cell_mass::<D>(p.rho[i], dx);
         (p.rho_s[i], p.p_s[i], p.vel_s[i]) = (p.rho[i], p.p[i], p.vel[i]);
     };
     match field {
@@ -119,7 +120,7 @@ pub(crate) fn apply_field(p: &mut crate::particles::Particles<2>, field: crate::
             let (k, u0) = (2.0 * std::f64::consts::PI / (d.max[0] - d.min[0]), case.initial.amplitude);
             for i in fluid {
                 let (x, y) = (p.pos[i][0] - d.min[0], p.pos[i][1] - d.min[1]);
-                let u = Vector::<2>::new(-u0 * (k * x).cos() * (k * y).sin(), u0 * (k * x).sin() * (k * y).cos());
+                let u = super::planar::<D>(-u0 * (k * x).cos() * (k * y).sin(), u0 * (k * x).sin() * (k * y).cos());
                 set(p, i, u, -0.25 * rho0 * u0 * u0 * ((2.0 * k * x).cos() + (2.0 * k * y).cos()));
             }
         }
@@ -148,7 +149,7 @@ pub(crate) fn apply_field(p: &mut crate::particles::Particles<2>, field: crate::
                     continue;
                 }
                 let (u, v) = wave.velocity(x, y);
-                set(p, i, Vector::<2>::new(u, v), rho0 * wave.pressure_over_density(x, y, g));
+                set(p, i, super::planar::<D>(u, v), rho0 * wave.pressure_over_density(x, y, g));
             }
             p.retain(&keep);
         }

@@ -16,6 +16,15 @@ pub fn smoothing_length(neighbours: f64, dx: f64) -> f64 {
     (neighbours / (4.0 * std::f64::consts::PI)).sqrt() * dx
 }
 
+/// h for N_n neighbours within 2h in `dim` dimensions: (3.88) in 2D (N_n = π (2ξ)²); in
+/// 3D N_n = (4/3) π (2ξ)³, ξ = ½ (3 N_n / 4π)^{1/3} (docs/THEORY.md, "Three dimensions").
+pub fn smoothing_length_in(dim: usize, neighbours: f64, dx: f64) -> f64 {
+    match dim {
+        3 => 0.5 * (3.0 * neighbours / (4.0 * std::f64::consts::PI)).cbrt() * dx,
+        _ => smoothing_length(neighbours, dx),
+    }
+}
+
 /// The case of a fluid at rest: ρ0 = 1000, sound speed `c`, linear EOS, no viscosity, no
 /// diffusion, no gravity, no walls; Δt = 0.1 Δx/c fixed. A test changes its keys, then
 /// builds a lattice with [`periodic_box`] (the case's domain and fluid blocks are not used).

@@ -18,7 +18,7 @@ use crate::particles::{Kind, Particles, Vector};
 use crate::scheme::{vector, Closure, Forcing, Scheme};
 use crate::time::{GuardRules, StepRule};
 use crate::world::{Model, World};
-use geometry::Polyline;
+use geometry::Shape;
 use initial::InitialFields;
 use std::collections::{HashMap, HashSet};
 
@@ -33,22 +33,40 @@ fn invalid(key: &str, msg: String) -> CaseError {
     CaseError::Invalid { key: key.to_string(), msg }
 }
 
-/// The fluid particles of a layout, or the fields given for the blocks' particles.
-fn apply_initial(p: &mut Particles<2>, init: &InitialFields, case: &Case, closure: &Closure, walls: &[(usize, Polyline, f64)]) -> Result<(), CaseError> {
+/// The mass ρ Δx^D of a lattice cell ((ρ Δx) Δx in 2D, as the 2D set-up always formed it).
+pub(crate) fn cell_mass<const D: usize>(rho: f64, dx: f64) -> f64 {
+    (0..D).fold(rho, |m, _| m * dx)
+}
+
+/// A D-vector with the given first two components (the rest zero): the 2D fields' values.
+pub(crate) fn planar<const D: usize>(a: f64, b: f64) -> Vector<D> {
+    Vector::<D>::from_fn(|k, _| match k {
+        0 => a,
+        1 => b,
+        _ => 0.0,
+    })
+}
+
+/// Walls as (index, shape, thickness).
+type Walls<const D: usize> = [(usize, Shape<D>, f64)];
+
+/// The fluid particles of a layout, or the fields given for the blocks' particles (2D: the
+/// case refuses `initial.file` in 3D).
+fn apply_initial<const D: usize>(p: &mut Particles<D>, init: &InitialFields, case: &Case, closure: &Closure, walls: &Walls<D>) -> Result<(), CaseError> {
     let dx = case.particles.spacing;
     let n = init.len().unwrap_or(0);
     if init.is_layout() {
         let (xs, ys) = (init.x.as_deref().unwrap_or(&[]), init.y.as_deref().unwrap_or(&[]));
         let d = &case.domain;
         for k in 0..n {
-            let x = Vector::<2>::new(xs[k], ys[k]);
-            if (0..2).any(|a| x[a] < d.min[a] || x[a] > d.max[a]) {
+            let x = planar::<D>(xs[k], ys[k]);
+            if (0..D).any(|a| x[a] < d.min[a] || x[a] > d.max[a]) {
                 return Err(invalid("initial.file", format!("row {k}: particle ({}, {}) is outside the domain", x[0], x[1])));
             }
             if let Some((w, _, _)) = walls.iter().find(|(_, wall, thick)| wall.in_solid(&x, *thick).is_some()) {
                 return Err(invalid("initial.file", format!("row {k}: particle ({}, {}) is inside wall[{w}]", x[0], x[1])));
             }
-            p.push(x, Vector::<2>::zeros(), case.physics.rho0, 0.0, 0.0, Kind::Fluid, 0);
+            p.push(x, Vector::<D>::zeros(), case.physics.rho0, 0.0, 0.0, Kind::Fluid, 0);
         }
     } else if n != p.len() {
         return Err(invalid("initial.file", format!("{n} rows, but the [[fluid]] blocks make {} fluid particles", p.len())));
@@ -72,10 +90,24 @@ fn apply_initial(p: &mut Particles<2>, init: &InitialFields, case: &Case, closur
         if let Some(f) = &init.flag {
             p.flag[i] = f[k];
         }
-        p.mass[i] = p.rho[i] * dx * dx;
+        p.mass[i] = cell_mass::<D>(p.rho[i], dx);
         (p.rho_s[i], p.p_s[i], p.vel_s[i]) = (p.rho[i], p.p[i], p.vel[i]);
     }
     Ok(())
+}
+
+/// Every index of the box lo..hi (exclusive), axis 0 fastest (the 2D set-up's row order:
+/// the particle order, and so the bits of a run, follow it).
+fn index_box<const D: usize>(lo: [i64; D], hi: [i64; D]) -> impl Iterator<Item = [i64; D]> {
+    let counts: [u64; D] = std::array::from_fn(|a| (hi[a] - lo[a]).max(0) as u64);
+    let total: u64 = counts.iter().product();
+    (0..total).map(move |mut k| {
+        std::array::from_fn(|a| {
+            let i = lo[a] + (k % counts[a]) as i64;
+            k /= counts[a];
+            i
+        })
+    })
 }
 
 /// The model a (validated) case describes, with smoothing length h, the kernel table's
@@ -103,14 +135,19 @@ pub fn model<const D: usize>(case: &Case, h: f64, w0: f64, motions: Vec<(i32, Pr
     Model { scheme, wall, forcing, step_rule: StepRule::from_case(&case.time), guards }
 }
 
-/// Build the world a case describes (a case with `initial.file` needs [`build_with`]).
-pub fn build(case: &Case) -> Result<World<2>, CaseError> {
+/// Build the world a case describes (a case with `initial.file` needs [`build_with`]); D
+/// must be the case's `dim`.
+pub fn build<const D: usize>(case: &Case) -> Result<World<D>, CaseError> {
     build_with(case, None)
 }
 
 /// Build the world a case describes, with the user-defined initial fields or particle
-/// layout its `initial.file` holds (read by the caller; see [`initial`]).
-pub fn build_with(case: &Case, init: Option<&InitialFields>) -> Result<World<2>, CaseError> {
+/// layout its `initial.file` holds (read by the caller; see [`initial`]). D must be the
+/// case's `dim` (the callers dispatch on it).
+pub fn build_with<const D: usize>(case: &Case, init: Option<&InitialFields>) -> Result<World<D>, CaseError> {
+    if case.dim != D {
+        return Err(invalid("dim", format!("the case is {}D, the world asked for {D}D", case.dim)));
+    }
     match (&case.initial.file, init) {
         (Some(f), None) => return Err(invalid("initial.file", format!("{f} has not been read (sphi and the Python module read it)"))),
         (_, Some(i)) if i.is_layout() && !case.fluid.is_empty() => {
@@ -123,38 +160,38 @@ pub fn build_with(case: &Case, init: Option<&InitialFields>) -> Result<World<2>,
     let spec = KernelSpec::from_name(&s.kernel, s.p, s.cutoff).map_err(|e| invalid("sph.kernel", e.to_string()))?;
     let h = match (s.h, s.neighbours) {
         (Some(h), _) => h,
-        (None, n) => lattice::smoothing_length(n.unwrap_or(DEFAULT_NEIGHBOURS), dx),
+        (None, n) => lattice::smoothing_length_in(D, n.unwrap_or(DEFAULT_NEIGHBOURS), dx),
     };
     let kernel = spec.build().map_err(|e| invalid("sph.kernel", e.to_string()))?;
     let maxn = max_order(kernel.as_ref());
     if s.order > maxn {
         return Err(invalid("sph.order", format!("{} is too high for kernel {}: at most {maxn}", s.order, kernel.name())));
     }
-    let w = ConvolutionFilter::new(kernel, 2).map_err(|e| invalid("sph.kernel", e.to_string()))?;
+    let w = ConvolutionFilter::new(kernel, D).map_err(|e| invalid("sph.kernel", e.to_string()))?;
     let phi = DeconvolutionFilter::new(w, s.order, s.deconvolution).map_err(|e| invalid("sph.order", e.to_string()))?;
     let mut table = KernelTable::new(&phi);
     if s.lattice_correction {
         // docs/THEORY.md, "The hydrostatic tank", item 4
-        let (bw, bphi) = table.lattice_beta(h / dx);
+        let (bw, bphi) = table.lattice_beta_in::<D>(h / dx);
         table.renormalise(bw, bphi);
     }
     let support = table.support() * h;
     let ph = &case.physics;
     let closure = Closure::of(case);
-    let mb = ph.rho0 * dx * dx;
-    let lo = Vector::<2>::new(case.domain.min[0], case.domain.min[1]);
-    let lattice = |i: i64, j: i64| lo + Vector::<2>::new((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
+    let mb = cell_mass::<D>(ph.rho0, dx);
+    let lo: Vector<D> = vector(&case.domain.min);
+    let lattice = |i: [i64; D]| lo + Vector::<D>::from_fn(|a, _| (i[a] as f64 + 0.5) * dx);
     let (case_walls, case_fluid) = case.walls_and_fluid();
-    let walls: Vec<(usize, Polyline, f64)> = case_walls
+    let walls: Vec<(usize, Shape<D>, f64)> = case_walls
         .iter()
         .enumerate()
         .map(|(k, wl)| {
             let layers = wl.layers.unwrap_or_else(|| (support / dx).ceil() as usize);
-            (k, Polyline::of(&wl.points, wl.solid), layers as f64 * dx)
+            (k, Shape::of(wl), layers as f64 * dx)
         })
         .collect();
     // count before allocating: a mistyped spacing must be an error, not an out-of-memory abort
-    let fluid_estimate: f64 = case_fluid.iter().map(|f| ((f.max[0] - f.min[0]) / dx + 1.0) * ((f.max[1] - f.min[1]) / dx + 1.0)).sum();
+    let fluid_estimate: f64 = case_fluid.iter().map(|f| (0..D).map(|a| (f.max[a] - f.min[a]) / dx + 1.0).product::<f64>()).sum();
     if !(fluid_estimate <= MAX_PARTICLES as f64) {
         return Err(invalid(
             "particles.spacing",
@@ -166,36 +203,36 @@ pub fn build_with(case: &Case, init: Option<&InitialFields>) -> Result<World<2>,
     // than Δx): those within Δx/4 of the wall are left out, which takes the start-up jolt
     // on the shipped beach from 0.50 to 0.17 m/s (docs/THEORY.md, "Chapter 6 — walls")
     let rows_gap = if case.boundary.layout == BoundaryLayout::Rows { 0.25 * dx } else { 0.0 };
-    let mut p = Particles::<2>::default();
-    let g = ph.gravity[1].abs();
+    let mut p = Particles::<D>::default();
+    // the vertical is the last axis (y in 2D, z in 3D)
+    let up = D - 1;
+    let g = ph.gravity[up].abs();
+    let index = |x: f64, a: usize| ((x - lo[a]) / dx - 0.5).ceil() as i64;
     for (b, f) in case_fluid.iter().enumerate() {
-        let i0 = ((f.min[0] - lo[0]) / dx - 0.5).ceil() as i64;
-        let i1 = ((f.max[0] - lo[0]) / dx - 0.5).ceil() as i64;
-        let j0 = ((f.min[1] - lo[1]) / dx - 0.5).ceil() as i64;
-        let j1 = ((f.max[1] - lo[1]) / dx - 0.5).ceil() as i64;
-        for j in j0..j1 {
-            for i in i0..i1 {
-                let x = lattice(i, j);
-                if f.trim && walls.iter().any(|(_, wall, _)| wall.on_solid_side(&x) || (rows_gap > 0.0 && wall.nearest(&x).0 < rows_gap)) {
-                    continue;
-                }
-                for (k, wall, thick) in &walls {
-                    if wall.in_solid(&x, *thick).is_some() {
-                        return Err(invalid(
-                            &format!("fluid[{b}]"),
-                            format!("overlaps wall[{k}] at ({:.4}, {:.4}): fluid must lie on the wall's open side", x[0], x[1]),
-                        ));
-                    }
-                }
-                let (pr, rho) = match f.initial_pressure {
-                    InitialPressure::Zero => (0.0, ph.rho0),
-                    InitialPressure::Hydrostatic => {
-                        let pr = ph.rho0 * g * (f.max[1] - x[1]);
-                        (pr, closure.density_of(pr))
-                    }
-                };
-                p.push(x, Vector::<2>::new(f.velocity[0], f.velocity[1]), rho, pr, rho * dx * dx, Kind::Fluid, f.flag);
+        let i0: [i64; D] = std::array::from_fn(|a| index(f.min[a], a));
+        let i1: [i64; D] = std::array::from_fn(|a| index(f.max[a], a));
+        for i in index_box(i0, i1) {
+            let x = lattice(i);
+            if f.trim && walls.iter().any(|(_, wall, _)| wall.on_solid_side(&x) || (rows_gap > 0.0 && wall.distance(&x) < rows_gap)) {
+                continue;
             }
+            for (k, wall, thick) in &walls {
+                if wall.in_solid(&x, *thick).is_some() {
+                    let at: Vec<String> = (0..D).map(|a| format!("{:.4}", x[a])).collect();
+                    return Err(invalid(
+                        &format!("fluid[{b}]"),
+                        format!("overlaps wall[{k}] at ({}): fluid must lie on the wall's open side", at.join(", ")),
+                    ));
+                }
+            }
+            let (pr, rho) = match f.initial_pressure {
+                InitialPressure::Zero => (0.0, ph.rho0),
+                InitialPressure::Hydrostatic => {
+                    let pr = ph.rho0 * g * (f.max[up] - x[up]);
+                    (pr, closure.density_of(pr))
+                }
+            };
+            p.push(x, vector(&f.velocity), rho, pr, cell_mass::<D>(rho, dx), Kind::Fluid, f.flag);
         }
     }
     if let Some(init) = init {
@@ -207,84 +244,74 @@ pub fn build_with(case: &Case, init: Option<&InitialFields>) -> Result<World<2>,
     if p.is_empty() {
         return Err(invalid("fluid", "the fluid blocks contain no particle at this spacing".into()));
     }
-    let outside_seam = |x: &Vector<2>| (0..2).any(|a| case.domain.periodic[a] && (x[a] < case.domain.min[a] || x[a] >= case.domain.max[a]));
+    let outside_seam = |x: &Vector<D>| (0..D).any(|a| case.domain.periodic[a] && (x[a] < case.domain.min[a] || x[a] >= case.domain.max[a]));
     let wall_kind = |k: usize| if case_walls[k].motion.is_some() { (Kind::MovingBoundary, k as i32 + 1) } else { (Kind::FixedBoundary, 0) };
-    // boundary.layout = "rows": the rows parallel to each wall first, then the lattice below
-    // fills what they leave (corners, the walls' ends) with points at least 0.75 Δx from
-    // every row particle; rows of two walls (or of one wall round a corner) that overlap
-    // keep the first particle of any two closer than Δx/2
+    // boundary.layout = "rows" (2D polylines): the rows parallel to each wall first, then
+    // the lattice below fills what they leave (corners, the walls' ends) with points at
+    // least 0.75 Δx from every row particle; rows of two walls (or of one wall round a
+    // corner) that overlap keep the first particle of any two closer than Δx/2
     let rows = case.boundary.layout == BoundaryLayout::Rows;
-    let cell = |x: &Vector<2>| (((x[0] - lo[0]) / dx).floor() as i64, ((x[1] - lo[1]) / dx).floor() as i64);
-    let mut grid: HashMap<(i64, i64), Vec<Vector<2>>> = HashMap::new();
-    let near = |grid: &HashMap<(i64, i64), Vec<Vector<2>>>, x: &Vector<2>, r: f64| {
-        let (ci, cj) = cell(x);
-        (ci - 1..=ci + 1).any(|i| (cj - 1..=cj + 1).any(|j| grid.get(&(i, j)).is_some_and(|v| v.iter().any(|y| (y - x).norm() < r))))
+    let cell = |x: &Vector<D>| -> [i64; D] { std::array::from_fn(|a| ((x[a] - lo[a]) / dx).floor() as i64) };
+    let mut grid: HashMap<[i64; D], Vec<Vector<D>>> = HashMap::new();
+    let near = |grid: &HashMap<[i64; D], Vec<Vector<D>>>, x: &Vector<D>, r: f64| {
+        let c = cell(x);
+        index_box(std::array::from_fn(|a| c[a] - 1), std::array::from_fn(|a| c[a] + 2))
+            .any(|n| grid.get(&n).is_some_and(|v| v.iter().any(|y| (y - x).norm() < r)))
     };
     if rows {
         for (k, wall, thick) in &walls {
+            let Shape::Polyline(line) = wall else { continue };
             let layers = (thick / dx).round() as usize;
-            for (x, n, ds) in wall.rows(layers, dx) {
+            for (x, n, ds) in line.rows(layers, dx) {
+                let (x, n) = (planar::<D>(x[0], x[1]), planar::<D>(n[0], n[1]));
                 if outside_seam(&x) || near(&grid, &x, 0.5 * dx) {
                     continue;
                 }
                 grid.entry(cell(&x)).or_default().push(x);
                 let (kind, flag) = wall_kind(*k);
-                p.push(x, Vector::<2>::zeros(), ph.rho0, 0.0, mb * ds / dx, kind, flag);
+                p.push(x, Vector::<D>::zeros(), ph.rho0, 0.0, mb * ds / dx, kind, flag);
                 let last = p.len() - 1;
                 p.normal[last] = n;
             }
         }
     }
     // boundary particles: lattice points on a wall's solid side within its thickness
-    let mut taken: HashSet<(i64, i64)> = HashSet::new();
+    let mut taken: HashSet<[i64; D]> = HashSet::new();
     for (k, wall, thick) in &walls {
-        let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-        for q in &wall.pts {
-            xmin = xmin.min(q[0]);
-            xmax = xmax.max(q[0]);
-            ymin = ymin.min(q[1]);
-            ymax = ymax.max(q[1]);
-        }
+        let (wlo, whi) = wall.bounds();
         // the lattice box in f64 first: far-away points (1e308) must be an error, not an
         // integer overflow
-        let (fi0, fi1) = (((xmin - thick - lo[0]) / dx).floor() - 1.0, ((xmax + thick - lo[0]) / dx).ceil() + 1.0);
-        let (fj0, fj1) = (((ymin - thick - lo[1]) / dx).floor() - 1.0, ((ymax + thick - lo[1]) / dx).ceil() + 1.0);
-        let cells = (fi1 - fi0 + 1.0) * (fj1 - fj0 + 1.0);
+        let f0: [f64; D] = std::array::from_fn(|a| ((wlo[a] - thick - lo[a]) / dx).floor() - 1.0);
+        let f1: [f64; D] = std::array::from_fn(|a| ((whi[a] + thick - lo[a]) / dx).ceil() + 1.0);
+        let cells: f64 = (0..D).map(|a| f1[a] - f0[a] + 1.0).product();
         if !(cells <= MAX_PARTICLES as f64) {
-            return Err(invalid(&format!("wall[{k}].points"), "the wall's extent is too large for the spacing".into()));
+            let key = if case_walls[*k].shape_box.is_some() { "box" } else { "points" };
+            return Err(invalid(&format!("wall[{k}].{key}"), "the wall's extent is too large for the spacing".into()));
         }
-        let (i0, i1, j0, j1) = (fi0 as i64, fi1 as i64, fj0 as i64, fj1 as i64);
-        for j in j0..=j1 {
-            for i in i0..=i1 {
-                let x = lattice(i, j);
-                // on a periodic axis the lattice inside the box is all there is: a wall drawn
-                // across the box would otherwise add columns beyond the seam
-                if outside_seam(&x) {
+        let (i0, i1): ([i64; D], [i64; D]) = (std::array::from_fn(|a| f0[a] as i64), std::array::from_fn(|a| f1[a] as i64 + 1));
+        for i in index_box(i0, i1) {
+            let x = lattice(i);
+            // on a periodic axis the lattice inside the box is all there is: a wall drawn
+            // across the box would otherwise add columns beyond the seam
+            if outside_seam(&x) {
+                continue;
+            }
+            if let Some(n) = wall.in_solid(&x, *thick) {
+                if rows && near(&grid, &x, 0.75 * dx) {
                     continue;
                 }
-                if let Some(n) = wall.in_solid(&x, *thick) {
-                    if rows && near(&grid, &x, 0.75 * dx) {
-                        continue;
-                    }
-                    if taken.insert((i, j)) {
-                        // a moving wall's particles carry its index + 1 as flag: the key of its motion
-                        let (kind, flag) = wall_kind(*k);
-                        p.push(x, Vector::<2>::zeros(), ph.rho0, 0.0, mb, kind, flag);
-                        let last = p.len() - 1;
-                        p.normal[last] = n;
-                    }
+                if taken.insert(i) {
+                    // a moving wall's particles carry its index + 1 as flag: the key of its motion
+                    let (kind, flag) = wall_kind(*k);
+                    p.push(x, Vector::<D>::zeros(), ph.rho0, 0.0, mb, kind, flag);
+                    let last = p.len() - 1;
+                    p.normal[last] = n;
                 }
             }
         }
     }
     let d = &case.domain;
-    let periodic = Periodicity {
-        lo,
-        period: [
-            if d.periodic[0] { Some(d.max[0] - d.min[0]) } else { None },
-            if d.periodic[1] { Some(d.max[1] - d.min[1]) } else { None },
-        ],
-    };
+    let periodic = Periodicity { lo, period: std::array::from_fn(|a| if d.periodic[a] { Some(d.max[a] - d.min[a]) } else { None }) };
     let model = model(case, h, table.eval(0.0).w, motions(case, &case_walls));
     let mut world = World::new(p, model, table, periodic, s.neighbour_search.build());
     world.reorder_every = case.particles.reorder_every;
@@ -293,18 +320,18 @@ pub fn build_with(case: &Case, init: Option<&InitialFields>) -> Result<World<2>,
 }
 
 /// The prescribed motion of each moving wall, keyed by its particles' flag.
-fn motions(case: &Case, walls: &[crate::case::Wall]) -> Vec<(i32, Prescribed<2>)> {
+fn motions<const D: usize>(case: &Case, walls: &[crate::case::Wall]) -> Vec<(i32, Prescribed<D>)> {
     walls
         .iter()
         .enumerate()
         .filter_map(|(k, w)| {
             let m = w.motion.as_ref()?;
             let pm = match m.kind {
-                MotionKind::Table => Prescribed::Table { t: m.t.clone(), x: m.x.iter().map(|x| Vector::<2>::new(x[0], x[1])).collect() },
+                MotionKind::Table => Prescribed::Table { t: m.t.clone(), x: m.x.iter().map(|x| vector(x)).collect() },
                 MotionKind::Piston => {
                     // each piston designed from its own keys (the first is what summary.json reports)
                     let (d, paddle) = case.piston(m)?;
-                    let dir = Vector::<2>::new(m.direction[0], m.direction[1]).normalize();
+                    let dir: Vector<D> = vector::<D>(&m.direction).normalize();
                     let omega = 2.0 * std::f64::consts::PI / d.period;
                     match (m.profile, paddle) {
                         (_, Some(paddle)) => Prescribed::Stream { paddle, dir },

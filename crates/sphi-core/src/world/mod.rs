@@ -403,7 +403,7 @@ impl<const D: usize> World<D> {
     }
 
     /// Mark (ψ = 1, for good) the fluid particles inside the box [lo, hi] (8.3.3).
-    pub fn mark_control_volume(&mut self, lo: &[f64; D], hi: &[f64; D]) {
+    pub fn mark_control_volume(&mut self, lo: &[f64], hi: &[f64]) {
         let p = &mut self.state.particles;
         for i in 0..p.len() {
             if p.kind[i].is_fluid() && !p.psi[i] && (0..D).all(|k| p.pos[i][k] >= lo[k] && p.pos[i][k] <= hi[k]) {
