@@ -360,3 +360,27 @@ def test_docstring_examples():
     for module in (sphi, sphi._waves):
         r = doctest.testmod(module)
         assert r.attempted > 0 and r.failed == 0, f"{module.__name__}: {r}"
+
+
+def test_a_3d_run_loads_as_n_by_3_arrays_and_plots_a_slab(tmp_path):
+    """cases/hydrostatic3d.toml, coarse and short: the Python API in 3D (issue 30, item 4)."""
+    case = sphi.Case.from_toml(ROOT / "cases" / "hydrostatic3d.toml")
+    case.set("particles.spacing", 0.05).set("time.end", 0.01).set("fluid.0.initial_pressure", "hydrostatic")
+    parts = case.particles()
+    r = sphi.run(case, out=tmp_path / "t3", progress=False)
+    assert r.summary["status"] == "completed" and r.summary["fluid_particles_lost"] == 0
+    s = r.snapshot(-1)
+    n = len(s["pressure"])
+    assert s["position"].shape == (n, 3) and s["velocity"].shape == (n, 3) and s["sgs"].shape == (n, 6)
+    fluid = s["kind"] == 0
+    # the fluid block [0, 0.3]³ on the lattice (i + ½) Δx from domain.min = −0.1
+    assert fluid.sum() == 6 ** 3 and s["position"][fluid].min() > 0 and s["position"][fluid].max() < 0.3
+    # the probe near the bottom reads about ρ0 g (h0 − z) at the start from the hydrostatic state
+    assert abs(r.probes["P"][0] / (1000 * 9.81 * 0.24) - 1) < 0.1
+    assert parts["position"].shape == (6 ** 3, 3) and len(parts["z"]) == 6 ** 3
+    mpl = pytest.importorskip("matplotlib")
+    mpl.use("Agg")
+    ax = sphi.plot.snapshot(r, -1, slab=(1, 0.105, 0.02))
+    assert len(ax.collections) == 2
+    # a slab one lattice plane thick (y = 0.105 m): 6 × 6 fluid particles in the x–z view
+    assert len(ax.collections[1].get_offsets()) == 6 * 6

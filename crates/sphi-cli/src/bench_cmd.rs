@@ -23,7 +23,8 @@ const BENCH_CASE: &str = include_str!("../../../cases/bench_dambreak.toml");
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct BenchArgs {
-    /// Case to time (default: the shipped cases/bench_dambreak.toml)
+    /// Case to time (default: the shipped cases/bench_dambreak.toml); a 3D case
+    /// (e.g. cases/hydrostatic3d.toml) times the 3D passes
     #[arg(long)]
     pub case: Option<PathBuf>,
     /// Fluid-particle counts (approximate: the case's spacing is scaled to each)
@@ -131,27 +132,39 @@ fn scaled_case(text: &str, set: &[String], method: &[String], fluid: usize) -> R
     let mut keys: Vec<String> = set.to_vec();
     keys.extend_from_slice(method);
     let case = Case::from_toml_str(text, &keys).map_err(|e| CliError::Case(format!("benchmark case: {e}")))?;
-    let n0 = sphi_core::setup::build::<2>(&case).map_err(CliError::Setup)?.particles().count(Kind::Fluid);
+    let n0 = match case.dim {
+        3 => sphi_core::setup::build::<3>(&case).map(|w| w.particles().count(Kind::Fluid)),
+        _ => sphi_core::setup::build::<2>(&case).map(|w| w.particles().count(Kind::Fluid)),
+    }
+    .map_err(CliError::Setup)?;
     if n0 == 0 {
         return Err(CliError::Case("benchmark case: it has no fluid particles".into()));
     }
-    let dx = case.particles.spacing * (n0 as f64 / fluid as f64).sqrt();
+    let dx = case.particles.spacing * (n0 as f64 / fluid as f64).powf(1.0 / case.dim as f64);
     keys.push(format!("particles.spacing={dx:e}"));
     Case::from_toml_str(text, &keys).map_err(|e| CliError::Case(format!("benchmark case: {e}")))
 }
 
 fn measure(a: &BenchArgs, text: &str, method: &str, threads: usize, fluid: usize) -> Result<Measurement, CliError> {
     let case = scaled_case(text, &a.set, &method_overrides(method)?, fluid)?;
+    match case.dim {
+        3 => measure_in::<3>(a, &case, method, threads),
+        _ => measure_in::<2>(a, &case, method, threads),
+    }
+}
+
+/// [`measure`] for a case of dimension D.
+fn measure_in<const D: usize>(a: &BenchArgs, case: &Case, method: &str, threads: usize) -> Result<Measurement, CliError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .map_err(|e| CliError::Usage(format!("cannot start {threads} threads: {e}")))?;
     pool.install(|| {
-        let mut w: World<2> = sphi_core::setup::build(&case).map_err(CliError::Setup)?;
+        let mut w: World<D> = sphi_core::setup::build(case).map_err(CliError::Setup)?;
         // a method that diverges (SPH-i n ≥ 2, issue 3) is reported with the blocks timed
         // before it did, not an error that ends the table
         let mut failed: Option<String> = None;
-        let mut step = |w: &mut World<2>| match w.step() {
+        let mut step = |w: &mut World<D>| match w.step() {
             Ok(_) => true,
             Err(e) => {
                 failed = Some(format!("diverged: {e}"));

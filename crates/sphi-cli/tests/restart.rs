@@ -175,3 +175,46 @@ fn a_resumed_wave_run_is_bit_identical_with(integrator: &str) {
     assert!((s["wave"]["stroke_m"].as_f64().unwrap() - 0.1299).abs() < 1e-3);
     std::fs::remove_dir_all(&base).ok();
 }
+
+/// In 3D (cases/hydrostatic3d.toml, coarse and short, from p = 0): a run interrupted and
+/// resumed is bit-identical to one that was not; its snapshots hold N×3 fields and the XDMF
+/// index reads them as XYZ geometry (ParaView).
+#[test]
+fn a_resumed_3d_run_is_bit_identical_and_its_output_is_3d() {
+    let base = std::env::temp_dir().join(format!("sphi-test-restart-3d-{}", std::process::id()));
+    let (full, cut) = (base.join("full"), base.join("cut"));
+    let args = |out: &Path| -> Vec<String> {
+        let mut a: Vec<String> = vec!["sphi".into(), root().join("cases/hydrostatic3d.toml").display().to_string()];
+        for s in ["particles.spacing=0.05", "time.end=0.025", "output.snapshot_every=0.0035", "output.probe_every=0.0007"] {
+            a.push("--set".into());
+            a.push(s.into());
+        }
+        a.extend(["--quiet".into(), "--out".into(), out.display().to_string()]);
+        a
+    };
+    assert_eq!(run(&args(&full), &mut never()), 0);
+    let mut calls = 0;
+    let mut stop = || {
+        calls += 1;
+        calls == 23
+    };
+    assert_eq!(run(&args(&cut), &mut stop), 130);
+    let resume = vec!["sphi".into(), "resume".into(), cut.display().to_string(), "--quiet".into()];
+    assert_eq!(run(&resume, &mut never()), 0);
+    assert_same(&full, &cut);
+    let h5 = full.join("particles.h5");
+    let index = sphi_cli::output::snapshot_index(&h5).unwrap();
+    assert!(index.len() >= 5, "{} snapshots", index.len());
+    let fields = sphi_cli::output::read_snapshot(&h5, &index[0].0).unwrap();
+    let shape = |name: &str| match &fields.iter().find(|(n, _)| n == name).unwrap().1 {
+        sphi_cli::output::FieldData::F64(s, _) | sphi_cli::output::FieldData::I32(s, _) => s.clone(),
+    };
+    let n = shape("pressure")[0];
+    assert!(n > 500, "{n} particles");
+    assert_eq!(shape("position"), vec![n, 3]);
+    assert_eq!(shape("velocity"), vec![n, 3]);
+    assert_eq!(shape("sgs"), vec![n, 6]);
+    let xdmf = std::fs::read_to_string(full.join("particles.xdmf")).unwrap();
+    assert!(xdmf.contains("GeometryType=\"XYZ\"") && xdmf.contains(&format!("Dimensions=\"{n} 3\"")), "{xdmf:.600}");
+    std::fs::remove_dir_all(&base).ok();
+}

@@ -14,7 +14,9 @@
 //!   with finite fields, or stops with a solver error that names the particle (or the
 //!   time step that collapsed, or the guard's removal count).
 //!
-//! The fast suite runs 2,000 inputs; `scripts/validate fuzz` runs 10^5 with a fresh seed
+//! The fast suite runs 3,000 inputs (2,000 covered every table until the 3D tank became a
+//! fourteenth base and thinned the wet beds' mixing table out of the runs); `scripts/validate
+//! fuzz` runs 10^5 with a fresh seed
 //! (`FUZZ_INPUTS`, `FUZZ_SEED`; a failure prints the seed and the input to replay it).
 
 use rayon::prelude::*;
@@ -198,12 +200,32 @@ fn spacing(t: &Table) -> f64 {
     t["particles"]["spacing"].as_float().unwrap()
 }
 
-/// Fluid particles of a case, estimated from its blocks' areas (an upper bound: a flume's
-/// water is trimmed by its bed), without building it.
+/// Fluid particles of a case, estimated from its blocks' areas (volumes in 3D; an upper
+/// bound: a flume's water is trimmed by its bed), without building it.
 fn fluid_estimate(case: &Case) -> f64 {
     let dx = case.particles.spacing;
     let (_, fluid) = case.walls_and_fluid();
-    fluid.iter().map(|f| (f.max[0] - f.min[0]).abs() * (f.max[1] - f.min[1]).abs()).sum::<f64>() / (dx * dx)
+    let d = case.dim.min(3);
+    fluid.iter().map(|f| (0..d).map(|a| (f.max.get(a).unwrap_or(&0.0) - f.min.get(a).unwrap_or(&0.0)).abs()).product::<f64>()).sum::<f64>() / dx.powi(d as i32)
+}
+
+/// Boundary particles of a case's walls per layer, estimated without building it: a
+/// polyline's length / Δx, a box's surface / Δx^{dim−1}.
+fn wall_estimate(case: &Case) -> f64 {
+    let dx = case.particles.spacing;
+    let (walls, _) = case.walls_and_fluid();
+    let d = case.dim.min(3);
+    walls
+        .iter()
+        .map(|w| match &w.shape_box {
+            Some(b) => {
+                let side = |a: usize| (b.max.get(a).unwrap_or(&0.0) - b.min.get(a).unwrap_or(&0.0)).abs() + 2.0 * dx;
+                let faces: f64 = (0..d).map(|a| 2.0 * (0..d).filter(|&c| c != a).map(side).product::<f64>()).sum();
+                faces / dx.powi(d as i32 - 1)
+            }
+            None => w.points.windows(2).map(|s| (s[1][0] - s[0][0]).hypot(s[1][1] - s[0][1])).sum::<f64>() / dx,
+        })
+        .sum()
 }
 
 /// The base made small: spacing × f (wall layers ÷ f) for the smallest whole f that gives at most `SMALL`
@@ -225,8 +247,12 @@ fn small(t: &Table) -> Option<Table> {
         let Ok(case) = Case::from_toml_str(&toml::to_string(&c).unwrap(), &[]) else { continue };
         // (the set-up checks what depends on the built lattice, e.g. a gate's thickness)
         if fluid_estimate(&case) <= SMALL as f64 {
-            match sphi_core::setup::build::<2>(&case) {
-                Ok(_) => return Some(c),
+            let built = match case.dim {
+                3 => sphi_core::setup::build::<3>(&case).map(|_| ()),
+                _ => sphi_core::setup::build::<2>(&case).map(|_| ()),
+            };
+            match built {
+                Ok(()) => return Some(c),
                 Err(e) => eprintln!("spacing {}: {e}", dx * f as f64),
             }
         }
@@ -336,7 +362,14 @@ fn wrong_type(r: &mut Rng) -> Value {
 /// A value for a key: one the schema knows for it, the current one perturbed, an extreme
 /// number, a wrong type, or an array of the wrong length.
 fn value_for(r: &mut Rng, schema: &Schema, norm: &str, current: Option<&Value>) -> Value {
-    let pool = schema.keys.get(norm).map(Vec::as_slice).unwrap_or(&[]);
+    let all = schema.keys.get(norm).map(Vec::as_slice).unwrap_or(&[]);
+    // a point of a 2D case takes the 2D cases' points, of a 3D case the 3D ones' (a point
+    // of the other dimension is what the perturbations below try)
+    let same_len: Vec<Value> = match current {
+        Some(Value::Array(a)) => all.iter().filter(|v| v.as_array().is_some_and(|b| b.len() == a.len())).cloned().collect(),
+        _ => vec![],
+    };
+    let pool = if same_len.is_empty() { all } else { same_len.as_slice() };
     let like = current.or(pool.first());
     match r.below(10) {
         0..=2 if !pool.is_empty() => r.pick(pool).clone(),
@@ -631,16 +664,23 @@ fn run(input: &Input) -> Result<Outcome, String> {
     // a mutation may refine the spacing or grow a block: estimate before allocating
     let dx = case.particles.spacing;
     let (walls, _) = case.walls_and_fluid();
-    let length: f64 = walls.iter().flat_map(|w| w.points.windows(2).map(|s| (s[1][0] - s[0][0]).hypot(s[1][1] - s[0][1]))).sum();
     let layers = walls.iter().map(|w| w.layers.unwrap_or(8) as f64).fold(8.0, f64::max);
     let h_over_dx = case.sph.h.map_or(case.sph.neighbours.unwrap_or(25.0).sqrt() / 3.5, |h| h / dx);
-    if !(fluid_estimate(&case) < MAX_STEPPED as f64 && length * layers / dx < MAX_STEPPED as f64 && h_over_dx < 6.0) {
+    if !(fluid_estimate(&case) < MAX_STEPPED as f64 && wall_estimate(&case) * layers < MAX_STEPPED as f64 && h_over_dx < 6.0) {
         return Ok(Outcome::TooLarge);
     }
     if case.initial.file.is_some() {
         return Ok(Outcome::TooLarge);
     }
-    let mut world = match sphi_core::setup::build::<2>(&case) {
+    match case.dim {
+        3 => step_world::<3>(input, &case, schema),
+        _ => step_world::<2>(input, &case, schema),
+    }
+}
+
+/// Build the case's world and run it `STEPS` steps (see [`run`]).
+fn step_world<const D: usize>(input: &Input, case: &Case, schema: &Schema) -> Result<Outcome, String> {
+    let mut world = match sphi_core::setup::build::<D>(case) {
         Ok(w) => w,
         // as sphi reports it: located in the case text
         Err(e) => return check_error(input, &sphi_core::case::locate(&input.text, e), schema).map(|_| Outcome::SetupError),
@@ -705,7 +745,7 @@ fn every_small_base_runs() {
 
 #[test]
 fn structured_inputs_give_named_errors_or_runs() {
-    let n: usize = std::env::var("FUZZ_INPUTS").ok().and_then(|s| s.parse().ok()).unwrap_or(2000);
+    let n: usize = std::env::var("FUZZ_INPUTS").ok().and_then(|s| s.parse().ok()).unwrap_or(3000);
     let seed = seed();
     let t0 = std::time::Instant::now();
     let results: Vec<(usize, Input, Result<Outcome, String>)> = (0..n)

@@ -23,9 +23,30 @@ fn every_shipped_case_builds() {
         if p.extension().is_some_and(|x| x == "toml") {
             let text = std::fs::read_to_string(&p).unwrap();
             let case = Case::from_toml_str(&text, &[]).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-            sphi_core::setup::build::<2>(&case).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            let built = match case.dim {
+                3 => sphi_core::setup::build::<3>(&case).map(|w| w.particles().len()),
+                _ => sphi_core::setup::build::<2>(&case).map(|w| w.particles().len()),
+            };
+            built.unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             n += 1;
         }
     }
     assert!(n >= 1);
+}
+
+#[test]
+fn cases_md_3d_example_is_valid_and_has_the_shipped_tanks_geometry() {
+    let md = include_str!("../../../docs/CASES.md");
+    let sec = md.find("## Three dimensions").expect("a 3D section in CASES.md");
+    let start = sec + md[sec..].find("```toml\n").unwrap() + "```toml\n".len();
+    let end = start + md[start..].find("```").unwrap();
+    let case = Case::from_toml_str(&md[start..end], &[]).unwrap_or_else(|e| panic!("CASES.md 3D example: {e}"));
+    let shipped = Case::from_toml_str(include_str!("../../../cases/hydrostatic3d.toml"), &[]).unwrap();
+    assert_eq!(case.dim, 3);
+    assert_eq!((&case.domain, &case.fluid[0].min, &case.fluid[0].max), (&shipped.domain, &shipped.fluid[0].min, &shipped.fluid[0].max));
+    assert_eq!(case.wall, shipped.wall);
+    assert_eq!(case.probe, shipped.probe);
+    assert_eq!(case.physics.gravity, shipped.physics.gravity);
+    assert!((case.sound_speed() / shipped.sound_speed() - 1.0).abs() < 0.01);
+    sphi_core::setup::build::<3>(&case).unwrap();
 }

@@ -460,7 +460,8 @@ fn read_snapshot<'py>(py: Python<'py>, path: &str, group: &str) -> PyResult<Boun
 }
 
 /// The fluid particles of a case after set-up (blocks or layout, initial fields applied),
-/// in set-up order: position and velocity (N×2), x, y, pressure, density, mass, flag.
+/// in set-up order: position and velocity (N×dim), x, y (and z in 3D), pressure, density,
+/// mass, flag.
 #[pyfunction]
 fn case_particles<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDict>> {
     let case = sphi_core::case::Case::from_toml_str(text, &[]).map_err(case_err)?;
@@ -468,18 +469,26 @@ fn case_particles<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDic
         Some(f) => Some(sphi_cli::initial::load(std::path::Path::new(f)).map_err(case_err)?),
         None => None,
     };
-    let w = sphi_core::setup::build_with::<2>(&case, init.as_ref()).map_err(case_err)?;
+    match case.dim {
+        3 => particles_dict(py, &sphi_core::setup::build_with::<3>(&case, init.as_ref()).map_err(case_err)?),
+        _ => particles_dict(py, &sphi_core::setup::build_with::<2>(&case, init.as_ref()).map_err(case_err)?),
+    }
+}
+
+/// [`case_particles`]'s dictionary of a world's fluid particles.
+fn particles_dict<'py, const D: usize>(py: Python<'py>, w: &sphi_core::world::World<D>) -> PyResult<Bound<'py, PyDict>> {
     let p = &w.state.particles;
     let fluid: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i].is_fluid()).collect();
     let n = fluid.len();
     let col = |f: &dyn Fn(usize) -> f64| -> Vec<f64> { fluid.iter().map(|&i| f(i)).collect() };
-    let pair = |f: &dyn Fn(usize) -> [f64; 2]| -> Vec<f64> { fluid.iter().flat_map(|&i| f(i)).collect() };
+    let rows = |v: &[sphi_core::particles::Vector<D>]| -> Vec<f64> { fluid.iter().flat_map(|&i| v[i].iter().copied()).collect() };
     let d = PyDict::new(py);
-    let arr2 = |v: Vec<f64>| numpy::ndarray::Array::from_shape_vec((n, 2), v).map(|a| a.into_pyarray(py)).map_err(err);
-    d.set_item("position", arr2(pair(&|i| [p.pos[i][0], p.pos[i][1]]))?)?;
-    d.set_item("velocity", arr2(pair(&|i| [p.vel[i][0], p.vel[i][1]]))?)?;
-    d.set_item("x", col(&|i| p.pos[i][0]).into_pyarray(py))?;
-    d.set_item("y", col(&|i| p.pos[i][1]).into_pyarray(py))?;
+    let arr = |v: Vec<f64>| numpy::ndarray::Array::from_shape_vec((n, D), v).map(|a| a.into_pyarray(py)).map_err(err);
+    d.set_item("position", arr(rows(&p.pos))?)?;
+    d.set_item("velocity", arr(rows(&p.vel))?)?;
+    for (a, name) in ["x", "y", "z"].iter().enumerate().take(D) {
+        d.set_item(*name, col(&|i| p.pos[i][a]).into_pyarray(py))?;
+    }
     d.set_item("pressure", col(&|i| p.p[i]).into_pyarray(py))?;
     d.set_item("density", col(&|i| p.rho[i]).into_pyarray(py))?;
     d.set_item("mass", col(&|i| p.mass[i]).into_pyarray(py))?;

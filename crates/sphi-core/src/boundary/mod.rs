@@ -43,7 +43,7 @@ impl<const D: usize> WallModel<D> {
     pub fn from_case(case: &Case, closure: Closure, w0: f64, motions: Vec<(i32, Prescribed<D>)>) -> Self {
         let (b, dx, nu) = (&case.boundary, case.particles.spacing, case.physics.nu);
         let r0 = case.boundary_r0();
-        let mb = case.physics.rho0 * dx * dx;
+        let mb = crate::setup::cell_mass::<D>(case.physics.rho0, dx);
         let params = WallForceParams {
             force: b.force,
             ks: b.ks,

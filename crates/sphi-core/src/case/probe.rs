@@ -26,7 +26,7 @@ pub struct Probe {
     pub name: String,
     /// point, wall, gauge or front
     pub kind: ProbeKind,
-    /// point probe position (m)
+    /// point probe position (m); a 3D gauge's [x, y]
     #[serde(default)]
     pub at: Option<Vec<f64>>,
     /// wall probe segment: its first end (m)
@@ -35,7 +35,7 @@ pub struct Probe {
     /// wall probe segment: its other end (m)
     #[serde(default)]
     pub to: Option<Vec<f64>>,
-    /// gauge abscissa (m)
+    /// gauge abscissa (m, 2D); the front's starting x
     #[serde(default)]
     pub x: Option<f64>,
 }
@@ -46,9 +46,6 @@ impl Probe {
         let (p, d) = (self, &case.domain);
         let key = format!("probe[{k}]");
         let inside = |x: &[f64]| (0..case.dim).all(|a| x[a] >= d.min[a] && x[a] <= d.max[a]);
-        if case.dim != 2 && p.kind != ProbeKind::Point {
-            return Err(invalid(format!("{key}.kind"), "only point probes are implemented in 3D so far"));
-        }
         match p.kind {
             ProbeKind::Point => {
                 let a = p.at.as_deref().ok_or_else(|| invalid(format!("{key}.at"), "a point probe needs `at`"))?;
@@ -62,8 +59,19 @@ impl Probe {
                 let t = p.to.as_deref().ok_or_else(|| invalid(format!("{key}.to"), "a wall probe needs `from` and `to`"))?;
                 components(&format!("{key}.from"), f, case.dim)?;
                 components(&format!("{key}.to"), t, case.dim)?;
+                if case.dim == 3 && (0..3).all(|a| f[a] != t[a]) {
+                    return Err(invalid(format!("{key}.to"), "a wall probe in 3D is a rectangle on a wall: `from` and `to` are opposite corners and share the wall's coordinate"));
+                }
                 if !inside(f) || !inside(t) {
                     return Err(invalid(key, "segment outside the domain"));
+                }
+            }
+            ProbeKind::Gauge if case.dim == 3 => {
+                // the vertical line through (x, y)
+                let a = p.at.as_deref().ok_or_else(|| invalid(format!("{key}.at"), "a gauge in 3D needs `at = [x, y]`, where its vertical line stands"))?;
+                components(&format!("{key}.at"), a, 2)?;
+                if !(0..2).all(|k| a[k] >= d.min[k] && a[k] <= d.max[k]) {
+                    return Err(invalid(format!("{key}.at"), format!("{a:?} is outside the domain")));
                 }
             }
             ProbeKind::Gauge => {

@@ -64,18 +64,35 @@ fn fluid_fraction<const D: usize>(world: &World<D>, x: &Vector<D>, js: impl Iter
 /// down from the top in steps of Δx/4 (so isolated splash particles above do not count
 /// unless they form a full layer) and interpolated linearly within the last step.
 pub fn surface_elevation<const D: usize>(world: &World<D>, x: f64, ytop: f64, ybottom: f64) -> f64 {
+    surface_elevation_at(world, &[x], ytop, ybottom)
+}
+
+/// [`surface_elevation`] on the vertical line through the horizontal position `at` (x in
+/// 2D, (x, y) in 3D; the vertical is the last axis).
+pub fn surface_elevation_at<const D: usize>(world: &World<D>, at: &[f64], ytop: f64, ybottom: f64) -> f64 {
     let step = 0.25 * world.scheme.dx;
-    // the fluid particles within reach of the vertical line through x: the scan's samples
-    // see no others (a column instead of every particle at each of the samples)
+    let up = D - 1;
+    let point = |y: f64| Vector::<D>::from_fn(|a, _| if a == up { y } else { at.get(a).copied().unwrap_or(0.0) });
+    // the fluid particles within reach of the vertical line: the scan's samples see no
+    // others (a column instead of every particle at each of the samples)
     let r = world.radius();
     let pt = &world.state.particles;
     let column: Vec<usize> = (0..pt.len())
-        .filter(|&j| pt.kind[j].is_fluid() && world.periodic.displacement(&crate::setup::planar::<D>(x, pt.pos[j][1]), &pt.pos[j])[0].abs() < r)
+        .filter(|&j| {
+            pt.kind[j].is_fluid() && {
+                let d = world.periodic.displacement(&point(pt.pos[j][up]), &pt.pos[j]);
+                if up == 1 {
+                    d[0].abs() < r
+                } else {
+                    (0..up).map(|a| d[a] * d[a]).sum::<f64>() < r * r
+                }
+            }
+        })
         .collect();
     let mut y = ytop;
     let mut above = 0.0;
     while y >= ybottom {
-        let f = fluid_fraction(world, &crate::setup::planar::<D>(x, y), column.iter().copied());
+        let f = fluid_fraction(world, &point(y), column.iter().copied());
         if f >= 0.5 {
             // the ½ crossing between this sample and the one above, linearly: the
             // elevation then varies continuously with the particles, not in steps of Δx/4
@@ -87,11 +104,31 @@ pub fn surface_elevation<const D: usize>(world: &World<D>, x: f64, ytop: f64, yb
     f64::NAN
 }
 
-/// The value of a probe now (3D: point probes; the case refuses the others).
+/// The value of a probe now.
 pub fn sample<const D: usize>(world: &World<D>, probe: &Probe, domain_min: &[f64], domain_max: &[f64]) -> f64 {
     let at = |v: &Option<Vec<f64>>| v.as_deref().map_or(Vector::<D>::zeros(), crate::scheme::vector::<D>);
     match probe.kind {
         ProbeKind::Point => pressure_at(world, &at(&probe.at)),
+        ProbeKind::Wall if D == 3 => {
+            // a rectangle: 11 × 11 points between opposite corners along the two axes in
+            // which they differ; dry points count as zero (atmospheric) pressure
+            let (a, b) = (at(&probe.from), at(&probe.to));
+            let axes: Vec<usize> = (0..D).filter(|&k| a[k] != b[k]).collect();
+            let (u, v) = (axes.first().copied().unwrap_or(0), axes.get(1).copied().unwrap_or(0));
+            let mut sum = 0.0;
+            for i in 0..11 {
+                for j in 0..11 {
+                    let mut x = a;
+                    x[u] = a[u] + (b[u] - a[u]) * (i as f64 / 10.0);
+                    x[v] = a[v] + (b[v] - a[v]) * (j as f64 / 10.0);
+                    let p = pressure_at(world, &x);
+                    if p.is_finite() {
+                        sum += p;
+                    }
+                }
+            }
+            sum / 121.0
+        }
         ProbeKind::Wall => {
             // average over 11 points of the segment; dry points count as zero (atmospheric) pressure
             let (a, b) = (at(&probe.from), at(&probe.to));
@@ -103,6 +140,7 @@ pub fn sample<const D: usize>(world: &World<D>, probe: &Probe, domain_min: &[f64
                 wet.iter().sum::<f64>() / 11.0
             }
         }
+        ProbeKind::Gauge if D == 3 => surface_elevation_at(world, probe.at.as_deref().unwrap_or(&[0.0, 0.0]), domain_max[D - 1], domain_min[D - 1]),
         ProbeKind::Gauge => surface_elevation(world, probe.x.unwrap_or(0.0), domain_max[1], domain_min[1]),
         ProbeKind::Front => front(world, probe.x),
     }

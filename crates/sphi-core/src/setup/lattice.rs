@@ -69,34 +69,37 @@ pub fn table(spec: &KernelSpec, dim: usize, n: usize) -> Result<KernelTable, Fil
 
 /// A 2D `nx × ny` square lattice of spacing `dx` filling [0, nx dx) × [0, ny dx), fluid at
 /// rest with density ρ0, periodic in the axes asked for, with the model `case` describes
-/// at smoothing length `h` and kernel `table`, and no guards.
+/// at smoothing length h and kernel `table`, and no guards.
 pub fn periodic_box(nx: usize, ny: usize, dx: f64, case: &Case, h: f64, table: KernelTable, periodic: [bool; 2]) -> World<2> {
-    let mut model = crate::setup::model::<2>(case, h, table.eval(0.0).w, Vec::new());
+    periodic_lattice([nx, ny], dx, case, h, table, periodic)
+}
+
+/// [`periodic_box`] in D dimensions: `n[a]` particles along axis a, x fastest.
+pub fn periodic_lattice<const D: usize>(n: [usize; D], dx: f64, case: &Case, h: f64, table: KernelTable, periodic: [bool; D]) -> World<D> {
+    let mut model = crate::setup::model::<D>(case, h, table.eval(0.0).w, Vec::new());
     model.guards = GuardRules::none();
     let rho0 = model.scheme.rho0;
-    let mut p = Particles::<2>::default();
-    let mass = rho0 * dx * dx;
-    for j in 0..ny {
-        for i in 0..nx {
-            let x = Vector::<2>::new((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
-            p.push(x, Vector::<2>::zeros(), rho0, 0.0, mass, Kind::Fluid, 0);
-        }
+    let mut p = Particles::<D>::default();
+    let mass = crate::setup::cell_mass::<D>(rho0, dx);
+    let total: usize = n.iter().product();
+    for k in 0..total {
+        let mut rest = k;
+        let x = Vector::<D>::from_fn(|a, _| {
+            let i = rest % n[a];
+            rest /= n[a];
+            (i as f64 + 0.5) * dx
+        });
+        p.push(x, Vector::<D>::zeros(), rho0, 0.0, mass, Kind::Fluid, 0);
     }
-    let per = Periodicity {
-        lo: Vector::<2>::zeros(),
-        period: [
-            if periodic[0] { Some(nx as f64 * dx) } else { None },
-            if periodic[1] { Some(ny as f64 * dx) } else { None },
-        ],
-    };
+    let per = Periodicity { lo: Vector::<D>::zeros(), period: std::array::from_fn(|a| if periodic[a] { Some(n[a] as f64 * dx) } else { None }) };
     World::new(p, model, table, per, Backend::CellList.build())
 }
 
 /// The particles of a square box [0, `side`)² farther than `margin` from its edges (the
 /// operator tests' interior, where the supports are full).
-pub fn inside(w: &World<2>, side: f64, margin: f64) -> Vec<usize> {
+pub fn inside<const D: usize>(w: &World<D>, side: f64, margin: f64) -> Vec<usize> {
     let pos = &w.state.particles.pos;
-    (0..pos.len()).filter(|&i| (0..2).all(|a| pos[i][a] > margin && pos[i][a] < side - margin)).collect()
+    (0..pos.len()).filter(|&i| (0..D).all(|a| pos[i][a] > margin && pos[i][a] < side - margin)).collect()
 }
 
 /// Deterministic pseudo-random numbers in [−1, 1) (SplitMix64), for perturbations.

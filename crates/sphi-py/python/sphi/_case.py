@@ -66,7 +66,7 @@ class Case:
 
     def particles(self) -> dict:
         """The fluid particles after set-up, in set-up order, as numpy arrays: ``position``
-        and ``velocity`` (N×2), ``x``, ``y``, ``pressure``, ``density``, ``mass``, ``flag``.
+        and ``velocity`` (N×dim), ``x``, ``y`` (and ``z`` in 3D), ``pressure``, ``density``, ``mass``, ``flag``.
         Arrays for :meth:`set_initial` are indexed the same way::
 
             xy = case.particles()["position"]

@@ -79,7 +79,7 @@ class Result:
 
     def snapshot(self, i: int) -> Dict[str, Any]:
         """Snapshot i (negative counts from the end) as a dict of numpy arrays:
-        ``position`` (N, 2), ``velocity``, ``velocity_smoothed``, ``density``, ``pressure``,
+        ``position`` (N, dim), ``velocity``, ``velocity_smoothed``, ``density``, ``pressure``,
         ``density_smoothed``, ``pressure_smoothed``, ``mass``, ``kind`` (0 fluid, 1 fixed
         boundary, 2 moving boundary, ...), ``flag``; plus ``time`` and ``step``."""
         idx = self._snapshots()

@@ -57,19 +57,30 @@ def energy(result, ax=None, which: Sequence[str] = ("kinetic",)):
     return ax
 
 
-def snapshot(result, i: int = -1, field: str = "pressure", ax=None, boundaries: bool = True, size: float = 2.0, **kw: Any):
+def snapshot(result, i: int = -1, field: str = "pressure", ax=None, boundaries: bool = True, size: float = 2.0,
+             axes: Optional[Tuple[int, int]] = None, slab: Optional[Tuple[int, float, float]] = None, **kw: Any):
     """Particles of snapshot ``i`` coloured by ``field`` (any scalar field, or a vector
-    field's magnitude, e.g. ``velocity``); boundary particles in grey."""
+    field's magnitude, e.g. ``velocity``); boundary particles in grey.
+
+    A 3D run is drawn projected on ``axes`` (default ``(0, 2)``: x across, z up), all its
+    particles or only those of a slab ``slab = (axis, centre, half_width)``, e.g.
+    ``slab=(1, 0.15, 0.01)`` for the plane y = 0.15 m."""
     ax = _axes(ax)
     s = result.snapshot(i)
     pos, kind = s["position"], s["kind"]
+    a, b = axes if axes is not None else (0, pos.shape[1] - 1)
     f = np.asarray(s[field])
     if f.ndim == 2:
         f = np.linalg.norm(f, axis=1)
-    fluid = kind == 0
+    keep = np.ones(len(pos), dtype=bool)
+    if slab is not None:
+        k, centre, half = slab
+        keep = np.abs(pos[:, k] - centre) <= half
+    fluid = (kind == 0) & keep
+    wall = (kind != 0) & keep
     if boundaries:
-        ax.scatter(pos[~fluid, 0], pos[~fluid, 1], s=size, c="0.6")
-    sc = ax.scatter(pos[fluid, 0], pos[fluid, 1], s=size, c=f[fluid], **kw)
+        ax.scatter(pos[wall, a], pos[wall, b], s=size, c="0.6")
+    sc = ax.scatter(pos[fluid, a], pos[fluid, b], s=size, c=f[fluid], **kw)
     ax.figure.colorbar(sc, ax=ax, label=field)
     ax.set_aspect("equal")
     ax.set_title(f"t = {s['time']:.4g} s")
