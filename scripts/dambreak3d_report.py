@@ -25,7 +25,9 @@ HEIGHTS = [f"H{k}" for k in range(1, 5)]
 def read(path):
     with open(path) as fh:
         rows = [r for r in csv.reader(line for line in fh if not line.startswith("#"))]
-    head, body = rows[0], rows[1:]
+    # the experiment's columns carry their units (t_s, P1_Pa, H1_m): names as probes.csv's
+    head = ["time" if h == "t_s" else h.split("_")[0] for h in rows[0]]
+    body = rows[1:]
     cols = {h: [] for h in head}
     for r in body:
         for h, v in zip(head, r):

@@ -384,3 +384,25 @@ def test_a_3d_run_loads_as_n_by_3_arrays_and_plots_a_slab(tmp_path):
     assert len(ax.collections) == 2
     # a slab one lattice plane thick (y = 0.105 m): 6 × 6 fluid particles in the x–z view
     assert len(ax.collections[1].get_offsets()) == 6 * 6
+
+
+def test_an_stl_wall_is_found_next_to_its_case_file(tmp_path, monkeypatch):
+    """A case's STL wall file is relative to the case file, from Python as from `sphi CASE`."""
+    lo, hi = (0.3, 0.05, 0.0), (0.5, 0.2, 0.15)
+    corner = lambda i: tuple(hi[a] if i >> a & 1 else lo[a] for a in range(3))
+    quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+    facets = []
+    for q in quads:
+        for tri in ((q[0], q[1], q[2]), (q[0], q[2], q[3])):
+            verts = "\n".join("vertex %r %r %r" % corner(i) for i in tri)
+            facets.append(f"facet normal 0 0 0\nouter loop\n{verts}\nendloop\nendfacet")
+    (tmp_path / "obstacle.stl").write_text("solid box\n" + "\n".join(facets) + "\nendsolid box\n")
+    text = (ROOT / "cases" / "hydrostatic3d.toml").read_text()
+    text += '\n[[wall]]\nstl = { file = "obstacle.stl" }\n'
+    text = text.replace("max = [0.3, 0.3, 0.3]", "max = [0.25, 0.3, 0.3]")
+    (tmp_path / "case.toml").write_text(text)
+    monkeypatch.chdir(ROOT)
+    case = sphi.Case.from_toml(tmp_path / "case.toml").set("particles.spacing", 0.05)
+    assert case.particles()["position"].shape[1] == 3
+    with pytest.raises(sphi.CaseError, match="wall"):
+        sphi.Case.from_toml(tmp_path / "case.toml").set("wall.1.stl.file", str(tmp_path / "none.stl")).particles()

@@ -5,6 +5,7 @@ pub mod bench_cmd;
 pub mod checkpoint;
 mod filter_cmd;
 pub mod initial;
+pub mod mesh;
 pub mod output;
 pub mod run_cmd;
 pub mod wave;

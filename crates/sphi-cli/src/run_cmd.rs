@@ -59,10 +59,15 @@ fn load_case_text(path: &Path, overrides: &[String]) -> Result<(Case, String), C
 
 pub fn run(a: &RunArgs, stop: &mut dyn FnMut() -> bool) -> Result<(), CliError> {
     let (mut case, text) = load_case_text(&a.case, &a.set)?;
-    // initial.file is relative to the case file's directory
+    // initial.file and STL walls are relative to the case file's directory
+    let dir = a.case.parent().unwrap_or(Path::new(""));
     if let Some(f) = &case.initial.file {
-        let dir = a.case.parent().unwrap_or(Path::new(""));
         case.initial.file = Some(dir.join(f).display().to_string());
+    }
+    for w in &mut case.wall {
+        if let Some(m) = &mut w.stl {
+            m.file = dir.join(&m.file).display().to_string();
+        }
     }
     let out_dir = a.out.clone().unwrap_or_else(|| match &case.output.dir {
         Some(d) => PathBuf::from(d),
@@ -139,25 +144,36 @@ fn time_loop<const D: usize>(case: &Case, out_dir: &Path, progress: bool, stop: 
         Some(f) => Some(crate::initial::load(Path::new(f)).map_err(CliError::Setup)?),
         None => None,
     };
-    let mut world = sphi_core::setup::build_with::<D>(case, init.as_ref()).map_err(CliError::Setup)?;
-    // a new run keeps a copy of its initial file, and its case.toml points there: the run
-    // directory is complete (and `sphi resume` finds it)
+    let meshes = crate::mesh::load(case).map_err(CliError::Setup)?;
+    let mut world = sphi_core::setup::build_from::<D>(case, init.as_ref(), &meshes).map_err(CliError::Setup)?;
+    // a new run keeps a copy of its initial file and STL surfaces, and its case.toml points
+    // there: the run directory is complete (and `sphi resume` finds them)
     let resolved;
-    let case = match (&case.initial.file, &from) {
-        (Some(f), None) => {
-            let src = Path::new(f);
-            let name = format!("initial.{}", src.extension().and_then(|e| e.to_str()).unwrap_or("csv"));
-            std::fs::create_dir_all(out_dir).map_err(|e| CliError::Io(format!("cannot create the output directory {} (--out): {e}", out_dir.display())))?;
+    let has_stl = case.wall.iter().any(|w| w.stl.is_some());
+    let case = if from.is_none() && (case.initial.file.is_some() || has_stl) {
+        std::fs::create_dir_all(out_dir).map_err(|e| CliError::Io(format!("cannot create the output directory {} (--out): {e}", out_dir.display())))?;
+        let keep = |src: &str, name: String| -> Result<String, CliError> {
+            let src = Path::new(src);
             let dst = std::path::absolute(out_dir.join(&name)).map_err(|e| CliError::Io(format!("{}: {e}", out_dir.display())))?;
             if std::path::absolute(src).ok().as_deref() != Some(dst.as_path()) {
                 std::fs::copy(src, &dst).map_err(|e| CliError::Io(format!("copying {} to {}: {e}", src.display(), dst.display())))?;
             }
-            let mut c = case.clone();
-            c.initial.file = Some(dst.display().to_string());
-            resolved = c;
-            &resolved
+            Ok(dst.display().to_string())
+        };
+        let mut c = case.clone();
+        if let Some(f) = &case.initial.file {
+            let ext = Path::new(f).extension().and_then(|e| e.to_str()).unwrap_or("csv").to_string();
+            c.initial.file = Some(keep(f, format!("initial.{ext}"))?);
         }
-        _ => case,
+        for (k, w) in c.wall.iter_mut().enumerate() {
+            if let Some(m) = &mut w.stl {
+                m.file = keep(&m.file, format!("wall{k}.stl"))?;
+            }
+        }
+        resolved = c;
+        &resolved
+    } else {
+        case
     };
     let end = case.time.end;
     let snap_every = case.output.snapshot_every.unwrap_or(end / 50.0);

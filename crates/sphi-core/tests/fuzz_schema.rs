@@ -136,6 +136,13 @@ fn doc_keys(s: &mut Schema) {
             .map(Value::String)
             .collect();
         for k in found {
+            // a documented key's sub-table (`wall.stl` of `wall.stl.file`) is a table of the
+            // schema even where no shipped case writes it
+            if let Some((parent, _)) = k.rsplit_once('.') {
+                if parent.contains('.') {
+                    s.tables.insert(parent.to_string());
+                }
+            }
             let e = s.keys.entry(k).or_default();
             e.extend(quoted.iter().cloned());
         }
@@ -664,9 +671,12 @@ fn run(input: &Input) -> Result<Outcome, String> {
     // a mutation may refine the spacing or grow a block: estimate before allocating
     let dx = case.particles.spacing;
     let (walls, _) = case.walls_and_fluid();
-    let layers = walls.iter().map(|w| w.layers.unwrap_or(8) as f64).fold(8.0, f64::max);
-    let h_over_dx = case.sph.h.map_or(case.sph.neighbours.unwrap_or(25.0).sqrt() / 3.5, |h| h / dx);
-    if !(fluid_estimate(&case) < MAX_STEPPED as f64 && wall_estimate(&case) * layers < MAX_STEPPED as f64 && h_over_dx < 6.0) {
+    let nn = case.sph.neighbours.unwrap_or(25.0);
+    let h_over_dx = case.sph.h.map_or(sphi_core::setup::lattice::smoothing_length_in(case.dim, nn, 1.0), |h| h / dx);
+    // the default layers cover the support (at most 3h: the quintic spline); the walls may
+    // hold as many particles as the world's limit below (a 3D tank's walls outnumber its water)
+    let layers = walls.iter().map(|w| w.layers.unwrap_or(0) as f64).fold((3.0 * h_over_dx).ceil().max(1.0), f64::max);
+    if !(fluid_estimate(&case) < MAX_STEPPED as f64 && wall_estimate(&case) * layers < 2.0 * MAX_STEPPED as f64 && h_over_dx < 6.0) {
         return Ok(Outcome::TooLarge);
     }
     if case.initial.file.is_some() {

@@ -469,9 +469,10 @@ fn case_particles<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyDic
         Some(f) => Some(sphi_cli::initial::load(std::path::Path::new(f)).map_err(case_err)?),
         None => None,
     };
+    let meshes = sphi_cli::mesh::load(&case).map_err(case_err)?;
     match case.dim {
-        3 => particles_dict(py, &sphi_core::setup::build_with::<3>(&case, init.as_ref()).map_err(case_err)?),
-        _ => particles_dict(py, &sphi_core::setup::build_with::<2>(&case, init.as_ref()).map_err(case_err)?),
+        3 => particles_dict(py, &sphi_core::setup::build_from::<3>(&case, init.as_ref(), &meshes).map_err(case_err)?),
+        _ => particles_dict(py, &sphi_core::setup::build_from::<2>(&case, init.as_ref(), &meshes).map_err(case_err)?),
     }
 }
 

@@ -40,7 +40,7 @@ pub use probe::{Probe, ProbeKind};
 pub use sph::{Divergence, FallbackPair, Motion, ShiftingFreeSurface, ShiftingVelocity, Sph};
 pub use time::{Integrator, Time};
 pub use viscosity::{ViscousOperator, Viscosity};
-pub use wall::{BoxSolid, MotionKind, PistonProfile, Wall, WallBox, WallMotion, WallSide};
+pub use wall::{BoxSolid, MotionKind, PistonProfile, Wall, WallBox, WallMesh, WallMotion, WallSide};
 
 use keys::{line_of, located, one_line};
 use serde::{Deserialize, Serialize};
@@ -288,7 +288,7 @@ impl Case {
     pub fn walls_and_fluid(&self) -> (Vec<Wall>, Vec<FluidBlock>) {
         let (mut walls, mut fluid) = (self.wall.clone(), self.fluid.clone());
         if let Some(f) = &self.flume {
-            walls.push(Wall { points: f.bed_points(self.particles.spacing), shape_box: None, solid: WallSide::Right, layers: None, motion: None });
+            walls.push(Wall { points: f.bed_points(self.particles.spacing), shape_box: None, stl: None, solid: WallSide::Right, layers: None, motion: None });
             fluid.push(FluidBlock {
                 min: vec![f.start, 0.0],
                 max: vec![f.end, f.depth],

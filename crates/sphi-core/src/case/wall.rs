@@ -66,7 +66,55 @@ fn face(name: &str) -> Option<(usize, bool)> {
     Some((axis, upper))
 }
 
-/// `[[wall]]`: a polyline (2D) or box wall, its boundary particles on the solid side.
+/// A wall read from a triangulated surface (STL, ASCII or binary; 3D): a closed surface,
+/// its solid inside (an obstacle, default) or outside (a container).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallMesh {
+    /// the STL file, relative to the case file
+    pub file: String,
+    /// inside (an obstacle, default) or outside (a container)
+    #[serde(default = "inside")]
+    pub solid: BoxSolid,
+    /// factor from the file's units to metres (0.001 for a file in millimetres)
+    #[serde(default = "one")]
+    pub scale: f64,
+    /// added to every vertex after scaling (m; default none)
+    #[serde(default)]
+    pub offset: Vec<f64>,
+}
+
+fn inside() -> BoxSolid {
+    BoxSolid::Inside
+}
+fn one() -> f64 {
+    1.0
+}
+
+impl WallMesh {
+    /// A positive finite scale, an offset of three components.
+    fn validate(&self, key: &str, case: &Case) -> Result<(), CaseError> {
+        if case.dim != 3 {
+            return Err(invalid(key.to_string(), "an STL wall is a 3D surface: the case needs dim = 3"));
+        }
+        if self.file.trim().is_empty() {
+            return Err(invalid(format!("{key}.file"), "give the STL file"));
+        }
+        positive(&format!("{key}.scale"), self.scale)?;
+        if !self.offset.is_empty() {
+            components(&format!("{key}.offset"), &self.offset, 3)?;
+        }
+        Ok(())
+    }
+
+    /// The triangles of the file's mesh in metres: (v · scale + offset).
+    pub fn place(&self, triangles: &[[[f64; 3]; 3]]) -> Vec<[[f64; 3]; 3]> {
+        let off = |a: usize| self.offset.get(a).copied().unwrap_or(0.0);
+        triangles.iter().map(|t| t.map(|v| std::array::from_fn(|a| v[a] * self.scale + off(a)))).collect()
+    }
+}
+
+/// `[[wall]]`: a polyline (2D), box or STL (3D) wall, its boundary particles on the solid side.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Wall {
@@ -76,6 +124,9 @@ pub struct Wall {
     /// a box instead of a polyline: container or obstacle (2D or 3D)
     #[serde(default, rename = "box")]
     pub shape_box: Option<WallBox>,
+    /// a closed triangulated surface from an STL file instead (3D)
+    #[serde(default)]
+    pub stl: Option<WallMesh>,
     /// which side of the direction of travel is solid (default right: a tank drawn
     /// counter-clockwise … down the left wall, along the bottom, up the right wall)
     #[serde(default)]
@@ -149,12 +200,16 @@ impl Wall {
     pub(crate) fn validate(&self, w: usize, case: &Case) -> Result<(), CaseError> {
         let wall = self;
         let key = format!("wall[{w}].points");
-        match (&wall.shape_box, wall.points.is_empty()) {
-            (Some(b), true) => b.validate(&format!("wall[{w}].box"), case)?,
-            (Some(_), false) => return Err(invalid(key, "give `points` (a polyline) or `box`, not both")),
-            (None, _) if case.dim != 2 => return Err(invalid(key, "polyline walls are 2D: in 3D give a `box`")),
-            (None, _) if wall.points.len() < 2 => return Err(invalid(key, "a wall needs at least two points (or a `box`)")),
-            (None, _) => {}
+        let given = [!wall.points.is_empty(), wall.shape_box.is_some(), wall.stl.is_some()];
+        if given.iter().filter(|&&g| g).count() > 1 {
+            return Err(invalid(key, "give one of `points` (a polyline), `box` and `stl`"));
+        }
+        match (&wall.shape_box, &wall.stl) {
+            (Some(b), _) => b.validate(&format!("wall[{w}].box"), case)?,
+            (_, Some(m)) => m.validate(&format!("wall[{w}].stl"), case)?,
+            (None, None) if case.dim != 2 => return Err(invalid(key, "polyline walls are 2D: in 3D give a `box` or an `stl` surface")),
+            (None, None) if wall.points.len() < 2 => return Err(invalid(key, "a wall needs at least two points (or a `box`)")),
+            (None, None) => {}
         }
         for p in &wall.points {
             components(&key, p, 2)?;

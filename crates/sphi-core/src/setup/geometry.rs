@@ -11,6 +11,8 @@ pub(crate) enum Shape<const D: usize> {
     /// an axis-aligned box whose solid lies outside (a container; `open` faces as
     /// (axis, upper side) have no wall) or inside (an obstacle)
     Box { min: Vector<D>, max: Vector<D>, outside: bool, open: Vec<(usize, bool)> },
+    /// a closed triangulated surface (3D), its solid inside or (`outside`) outside
+    Mesh { mesh: Box<super::mesh::TriMesh>, outside: bool },
 }
 
 /// The first two components of a D-vector as a 2D one.
@@ -19,16 +21,18 @@ fn to2<const D: usize>(x: &Vector<D>) -> Vector<2> {
 }
 
 impl<const D: usize> Shape<D> {
-    /// A case wall's shape (the case has checked that a polyline wall is 2D).
-    pub fn of(wall: &Wall) -> Self {
-        match &wall.shape_box {
-            Some(b) => Shape::Box {
+    /// A case wall's shape (the case has checked that a polyline wall is 2D and an STL one
+    /// 3D); an STL wall's surface is `mesh`, read by the caller.
+    pub fn of(wall: &Wall, mesh: Option<super::mesh::TriMesh>) -> Self {
+        match (&wall.shape_box, &wall.stl, mesh) {
+            (Some(b), _, _) => Shape::Box {
                 min: crate::scheme::vector(&b.min),
                 max: crate::scheme::vector(&b.max),
                 outside: b.solid == BoxSolid::Outside,
                 open: b.open_faces(),
             },
-            None => Shape::Polyline(Polyline::of(&wall.points, wall.solid)),
+            (_, Some(m), Some(mesh)) => Shape::Mesh { mesh: Box::new(mesh), outside: m.solid == BoxSolid::Outside },
+            _ => Shape::Polyline(Polyline::of(&wall.points, wall.solid)),
         }
     }
 
@@ -46,6 +50,10 @@ impl<const D: usize> Shape<D> {
                 (lo, hi)
             }
             Shape::Box { min, max, .. } => (*min, *max),
+            Shape::Mesh { mesh, .. } => {
+                let (lo, hi) = mesh.bounds();
+                (crate::scheme::vector(&lo), crate::scheme::vector(&hi))
+            }
         }
     }
 
@@ -54,12 +62,22 @@ impl<const D: usize> Shape<D> {
         match self {
             Shape::Polyline(pl) => pl.nearest(&to2(x)).0,
             Shape::Box { .. } => self.solid_depth(x).map_or(f64::INFINITY, |(d, _)| d),
+            Shape::Mesh { mesh, .. } => mesh.signed_distance([x[0], x[1], x[2 % D]]).0.abs(),
         }
     }
 
     /// For x on the solid side: (distance to the surface, unit normal into the solid).
     fn solid_depth(&self, x: &Vector<D>) -> Option<(f64, Vector<D>)> {
         match self {
+            Shape::Mesh { mesh, outside } => {
+                let p = [x[0], x[1], x[2 % D]];
+                let (s, c) = mesh.signed_distance(p);
+                // the solid: inside (s < 0) for an obstacle, outside for a container; the
+                // normal into it along x − c either way
+                let d = s.abs();
+                let solid = if *outside { s > 1e-12 } else { s < -1e-12 };
+                solid.then(|| (d, Vector::<D>::from_fn(|a, _| if a < 3 { (p[a] - c[a]) / d } else { 0.0 })))
+            }
             Shape::Polyline(pl) => {
                 let (d, n, rel) = pl.nearest(&to2(x));
                 (rel.dot(&n) > 1e-12).then(|| (d, Vector::<D>::from_fn(|a, _| if a < 2 { n[a] } else { 0.0 })))

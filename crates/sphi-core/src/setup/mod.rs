@@ -7,6 +7,7 @@
 pub mod geometry;
 pub mod initial;
 pub mod lattice;
+pub mod mesh;
 
 use crate::boundary::{Prescribed, WallModel};
 use crate::case::{BoundaryLayout, Case, CaseError, InitialPressure, MotionKind, PistonProfile};
@@ -145,6 +146,15 @@ pub fn build<const D: usize>(case: &Case) -> Result<World<D>, CaseError> {
 /// layout its `initial.file` holds (read by the caller; see [`initial`]). D must be the
 /// case's `dim` (the callers dispatch on it).
 pub fn build_with<const D: usize>(case: &Case, init: Option<&InitialFields>) -> Result<World<D>, CaseError> {
+    build_from(case, init, &[])
+}
+
+/// The triangles of each STL wall, by wall index, as read by the caller (in the file's
+/// units: the case's `scale` and `offset` are applied here).
+pub type WallMeshes = [(usize, Vec<[[f64; 3]; 3]>)];
+
+/// [`build_with`] with the STL walls' surfaces (`meshes`, read by the caller).
+pub fn build_from<const D: usize>(case: &Case, init: Option<&InitialFields>, meshes: &WallMeshes) -> Result<World<D>, CaseError> {
     if case.dim != D {
         return Err(invalid("dim", format!("the case is {}D, the world asked for {D}D", case.dim)));
     }
@@ -182,14 +192,19 @@ pub fn build_with<const D: usize>(case: &Case, init: Option<&InitialFields>) -> 
     let lo: Vector<D> = vector(&case.domain.min);
     let lattice = |i: [i64; D]| lo + Vector::<D>::from_fn(|a, _| (i[a] as f64 + 0.5) * dx);
     let (case_walls, case_fluid) = case.walls_and_fluid();
-    let walls: Vec<(usize, Shape<D>, f64)> = case_walls
-        .iter()
-        .enumerate()
-        .map(|(k, wl)| {
-            let layers = wl.layers.unwrap_or_else(|| (support / dx).ceil() as usize);
-            (k, Shape::of(wl), layers as f64 * dx)
-        })
-        .collect();
+    let mut walls: Vec<(usize, Shape<D>, f64)> = Vec::with_capacity(case_walls.len());
+    for (k, wl) in case_walls.iter().enumerate() {
+        let layers = wl.layers.unwrap_or_else(|| (support / dx).ceil() as usize);
+        let surface = match &wl.stl {
+            Some(m) => {
+                let key = format!("wall[{k}].stl.file");
+                let tris = meshes.iter().find(|(w, _)| *w == k).map(|(_, t)| t).ok_or_else(|| invalid(&key, format!("{} has not been read (sphi and the Python module read it)", m.file)))?;
+                Some(mesh::TriMesh::new(&m.place(tris), &key)?)
+            }
+            None => None,
+        };
+        walls.push((k, Shape::of(wl, surface), layers as f64 * dx));
+    }
     // count before allocating: a mistyped spacing must be an error, not an out-of-memory abort
     let fluid_estimate: f64 = case_fluid.iter().map(|f| (0..D).map(|a| (f.max[a] - f.min[a]) / dx + 1.0).product::<f64>()).sum();
     if !(fluid_estimate <= MAX_PARTICLES as f64) {
@@ -285,7 +300,13 @@ pub fn build_with<const D: usize>(case: &Case, init: Option<&InitialFields>) -> 
         let f1: [f64; D] = std::array::from_fn(|a| ((whi[a] + thick - lo[a]) / dx).ceil() + 1.0);
         let cells: f64 = (0..D).map(|a| f1[a] - f0[a] + 1.0).product();
         if !(cells <= MAX_PARTICLES as f64) {
-            let key = if case_walls[*k].shape_box.is_some() { "box" } else { "points" };
+            let key = if case_walls[*k].shape_box.is_some() {
+                "box"
+            } else if case_walls[*k].stl.is_some() {
+                "stl"
+            } else {
+                "points"
+            };
             return Err(invalid(&format!("wall[{k}].{key}"), "the wall's extent is too large for the spacing".into()));
         }
         let (i0, i1): ([i64; D], [i64; D]) = (std::array::from_fn(|a| f0[a] as i64), std::array::from_fn(|a| f1[a] as i64 + 1));

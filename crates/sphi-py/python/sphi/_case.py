@@ -40,7 +40,14 @@ class Case:
         """Read a case file; the case is named after the file unless it sets ``name``."""
         with open(path, encoding="utf-8") as fh:
             text = fh.read()
-        return cls(text, name=os.path.splitext(os.path.basename(os.fspath(path)))[0])
+        c = cls(text, name=os.path.splitext(os.path.basename(os.fspath(path)))[0])
+        # an STL wall's file is relative to the case file's directory, as for `sphi CASE`
+        base = os.path.dirname(os.path.abspath(os.fspath(path)))
+        for k, w in enumerate(c.to_dict().get("wall", [])):
+            f = (w.get("stl") or {}).get("file")
+            if f and not os.path.isabs(f):
+                c.set(f"wall.{k}.stl.file", os.path.join(base, f))
+        return c
 
     @classmethod
     def from_str(cls, text: str) -> "Case":
