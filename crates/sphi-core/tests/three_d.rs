@@ -280,3 +280,45 @@ fn a_3d_case_names_the_key_that_is_wrong() {
     let e = sphi_core::setup::build::<2>(&case).err().map(|e| e.to_string()).unwrap_or_default();
     assert!(e.contains("`dim`"), "{e}");
 }
+
+#[test]
+fn the_kd_tree_and_the_cell_list_give_the_same_3d_run() {
+    let run = |backend: &str| {
+        let case = Case::from_toml_str(TANK_3D, &["particles.spacing=0.05".into(), format!("sph.neighbour_search=\"{backend}\"")]).unwrap();
+        let mut w = sphi_core::setup::build::<3>(&case).unwrap();
+        for _ in 0..20 {
+            w.step().unwrap();
+        }
+        let p = w.particles();
+        (w.neighbours.pairs(), (0..p.len()).flat_map(|i| (0..3).map(move |a| p.pos[i][a])).collect::<Vec<f64>>())
+    };
+    let ((pairs_c, cell), (pairs_k, kd)) = (run("cell-list"), run("kd-tree"));
+    assert_eq!(pairs_c, pairs_k, "neighbour pairs");
+    assert!(pairs_c > 10_000, "{pairs_c}");
+    let worst = cell.iter().zip(&kd).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(worst < 1e-12, "positions differ by {worst:e} m");
+}
+
+#[test]
+fn a_3d_box_wall_moves_with_its_table() {
+    // an obstacle that slides 0.05 m in +y per second along the floor of the tank
+    let moving = "[[wall]]\nbox = { min = [0.05, 0.05, 0.0], max = [0.1, 0.1, 0.05], solid = \"inside\" }\nmotion = { kind = \"table\", t = [0.0, 1.0], x = [[0.0, 0.0, 0.0], [0.0, 0.05, 0.0]] }\n";
+    // the block trimmed around the obstacle (its particles inside the box dropped)
+    let case = Case::from_toml_str(&format!("{TANK_3D}{moving}"), &["time.end=0.05".into(), "fluid.0.trim=true".into()]).unwrap();
+    let mut w = sphi_core::setup::build::<3>(&case).unwrap();
+    let p0: Vec<Vector<3>> = (0..w.particles().len()).filter(|&i| w.particles().kind[i] == Kind::MovingBoundary).map(|i| w.particles().pos[i]).collect();
+    assert!(p0.len() >= 8, "{} moving particles", p0.len());
+    // the 2 × 2 × 2 lattice points inside the obstacle are not fluid
+    assert_eq!(w.particles().count(Kind::Fluid), 8 * 8 * 8 - 8);
+    while w.state.clock.time < case.time.end {
+        w.step().unwrap();
+    }
+    let t = w.state.clock.time;
+    let p = w.particles();
+    let now: Vec<Vector<3>> = (0..p.len()).filter(|&i| p.kind[i] == Kind::MovingBoundary).map(|i| p.pos[i]).collect();
+    assert_eq!(now.len(), p0.len());
+    for (a, b) in p0.iter().zip(&now) {
+        let d = b - a;
+        assert!((d - Vector::<3>::new(0.0, 0.05 * t, 0.0)).norm() < 1e-12, "moved {d:?} in {t} s");
+    }
+}
