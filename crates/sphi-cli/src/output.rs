@@ -356,6 +356,7 @@ impl RunOutput {
         }
         let v = serde_json::json!({
             "case": case.name,
+            "dim": D,
             "status": status,
             "particles": kinds,
             "fluid_particles_lost": fluid0 as i64 - w.state.particles.count(Kind::Fluid) as i64,
