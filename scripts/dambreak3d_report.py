@@ -5,7 +5,8 @@ Kleefsman et al. (2005), SPHERIC benchmark 2, for docs/VALIDATION.md.
 
 Reads RUN_DIR/probes.csv (P1–P8 in Pa, H1–H4 in m) and the measured series in
 docs/data/kleefsman2005_spheric2.csv; prints a markdown table per sensor: the first impact's
-peak pressure and its time, the water heights' arrival time (first H > 0.02 m), and the mean
+peak pressure raw and as the largest 20-ms mean (a sensor's reading; the run samples
+every 5 ms, the experiment at 1 kHz) with its time, the water heights' arrival time (first H > 0.02 m), and the mean
 absolute difference over the run's time span (dry probes count as 0 Pa; a gauge with no
 water as 0 m). With matplotlib, a figure of every sensor against the experiment.
 """
@@ -58,6 +59,23 @@ def first_peak(ts, vs, t_max=1.0):
     return max(pairs) if pairs else (float("nan"), float("nan"))
 
 
+def smoothed_peak(ts, vs, window=0.02, t_max=1.0):
+    """The largest mean over `window` seconds (a sensor's 20-ms reading: the experiment's
+    1-kHz series and the run's 5-ms one on the same footing), and its centre time."""
+    best, t_best, j, acc = float("-inf"), float("nan"), 0, 0.0
+    for i, t in enumerate(ts):
+        if t > t_max:
+            break
+        acc += vs[i]
+        while ts[j] < t - window:
+            acc -= vs[j]
+            j += 1
+        mean = acc / (i - j + 1)
+        if t >= window and mean > best:
+            best, t_best = mean, t - 0.5 * window
+    return best, t_best
+
+
 def arrival(ts, vs, level=0.02):
     return next((t for t, v in zip(ts, vs) if v > level), float("nan"))
 
@@ -76,14 +94,16 @@ def main():
           f"status {summary['status']}, simulated {summary['simulated_time']:.2f} s in {summary['wall_time_s']:.0f} s "
           f"({summary['threads']} threads), fluid lost {summary['fluid_particles_lost']}")
     print()
-    print("| sensor | first peak (t ≤ 1 s): sphi | experiment | time: sphi | experiment | mean abs. difference / experiment's peak |")
-    print("|---|---|---|---|---|---|")
+    print("| sensor | raw first peak (t ≤ 1 s): sphi | experiment | 20-ms peak: sphi | experiment | its time: sphi | experiment | mean abs. difference / experiment's peak |")
+    print("|---|---|---|---|---|---|---|---|")
     for name in PRESSURES:
-        ps, ts_ = first_peak(sim["time"], sim[name])
-        pe, te = first_peak(exp["time"], exp[name])
+        ps, _ = first_peak(sim["time"], sim[name])
+        pe, _ = first_peak(exp["time"], exp[name])
+        qs, ts_ = smoothed_peak(sim["time"], sim[name])
+        qe, te = smoothed_peak(exp["time"], exp[name])
         mad = sum(abs(at(sim["time"], sim[name], t) - at(exp["time"], exp[name], t)) for t in grid) / len(grid)
         peak_all = max(exp[name])
-        print(f"| {name} | {ps / 1e3:.2f} kPa | {pe / 1e3:.2f} kPa | {ts_:.3f} s | {te:.3f} s | {100 * mad / peak_all:.1f}% |")
+        print(f"| {name} | {ps / 1e3:.2f} kPa | {pe / 1e3:.2f} kPa | {qs / 1e3:.2f} kPa | {qe / 1e3:.2f} kPa | {ts_:.3f} s | {te:.3f} s | {100 * mad / peak_all:.1f}% |")
     print()
     print("| gauge | arrival (H > 0.02 m): sphi | experiment | max H: sphi | experiment | mean abs. difference |")
     print("|---|---|---|---|---|---|")
