@@ -57,7 +57,8 @@ impl<const D: usize> Shape<D> {
         }
     }
 
-    /// Distance to the wall's surface.
+    /// Distance to the wall's surface (a box's on its solid side only, ∞ elsewhere: only the
+    /// rows layout's gap reads it, and rows are laid along polylines).
     pub fn distance(&self, x: &Vector<D>) -> f64 {
         match self {
             Shape::Polyline(pl) => pl.nearest(&to2(x)).0,
