@@ -77,7 +77,8 @@ pub struct Scheme<const D: usize> {
     pub shifting: Option<Shifting>,
 }
 
-/// The first D components of a case's coordinate array (the case is 2D today).
+/// The first D components of a case's coordinate array (missing ones 0; the case has checked
+/// their number against `dim`).
 pub(crate) fn vector<const D: usize>(a: &[f64]) -> Vector<D> {
     Vector::<D>::from_fn(|k, _| a.get(k).copied().unwrap_or(0.0))
 }
