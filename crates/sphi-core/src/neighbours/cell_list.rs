@@ -140,6 +140,7 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
                         list.push(j as u32);
                     }
                 }
+                super::trim(list);
                 return;
             }
             let ci = grid.cell_coords(xi);
@@ -173,6 +174,7 @@ impl<const D: usize> NeighbourSearch<D> for CellList<D> {
                 }
             }
             list.sort_unstable();
+            super::trim(list);
         });
     }
 }

@@ -77,6 +77,7 @@ impl<const D: usize> NeighbourSearch<D> for KdTree<D> {
             }
             list.sort_unstable();
             list.dedup();
+            super::trim(list);
         });
     }
 }

@@ -38,6 +38,19 @@ impl NeighbourList {
         crate::particles::bytes_of(&self.lists) + self.lists.iter().map(crate::particles::bytes_of).sum::<usize>()
     }
 }
+/// Keep a list's unused capacity small. `push` grows a buffer by doubling, which leaves up to
+/// half of it unused, and in 3D the lists are the largest per-particle arrays
+/// (docs/BENCHMARKS.md, "Three dimensions"). A list is shrunk only when its slack passes an
+/// eighth of its length, and then to a thirty-second, so one whose length wanders by a few
+/// entries between rebuilds is not reallocated each time.
+#[inline]
+pub(crate) fn trim(list: &mut Vec<u32>) {
+    let n = list.len();
+    if list.capacity() > n + n / 8 + 4 {
+        list.shrink_to(n + n / 32 + 2);
+    }
+}
+
 /// Periodic box: for each axis, `Some(length)` if periodic with the box starting at `lo`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Periodicity<const D: usize> {
@@ -164,6 +177,10 @@ mod tests {
                     let mut out = NeighbourList::default();
                     s.update(&pos, r, &per, &mut out);
                     assert_eq!(out.lists, expect, "{} r {r} {:?}", s.name(), per.period);
+                    // no list keeps more than an eighth of its length spare (`trim`)
+                    for l in &out.lists {
+                        assert!(l.capacity() <= l.len() + l.len() / 8 + 4, "{}: {} of {}", s.name(), l.len(), l.capacity());
+                    }
                 }
             }
         }

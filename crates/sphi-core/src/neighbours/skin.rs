@@ -59,6 +59,7 @@ impl<const D: usize> Skin<D> {
             list.clear();
             let xi = &pos[i];
             list.extend(cand.iter().copied().filter(|&j| periodic.displacement(xi, &pos[j as usize]).norm_squared() < r2));
+            super::trim(list);
         });
         !keep
     }
