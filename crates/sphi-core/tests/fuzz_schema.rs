@@ -217,7 +217,8 @@ fn fluid_estimate(case: &Case) -> f64 {
 }
 
 /// Boundary particles of a case's walls per layer, estimated without building it: a
-/// polyline's length / Δx, a box's surface / Δx^{dim−1}.
+/// polyline's length / Δx, a box's surface / Δx^{dim−1}, a plane's largest cross-section of
+/// the domain / Δx^{dim−1}.
 fn wall_estimate(case: &Case) -> f64 {
     let dx = case.particles.spacing;
     let (walls, _) = case.walls_and_fluid();
@@ -229,6 +230,12 @@ fn wall_estimate(case: &Case) -> f64 {
                 let side = |a: usize| (b.max.get(a).unwrap_or(&0.0) - b.min.get(a).unwrap_or(&0.0)).abs() + 2.0 * dx;
                 let faces: f64 = (0..d).map(|a| 2.0 * (0..d).filter(|&c| c != a).map(side).product::<f64>()).sum();
                 faces / dx.powi(d as i32 - 1)
+            }
+            // a plane is clipped to the domain box: at most its largest cross-section
+            None if w.plane.is_some() => {
+                let side = |a: usize| (case.domain.max.get(a).unwrap_or(&0.0) - case.domain.min.get(a).unwrap_or(&0.0)).abs() + 2.0 * dx;
+                let sides: Vec<f64> = (0..d).map(side).collect();
+                sides.iter().product::<f64>() / sides.iter().cloned().fold(f64::INFINITY, f64::min) / dx.powi(d as i32 - 1)
             }
             None => w.points.windows(2).map(|s| (s[1][0] - s[0][0]).hypot(s[1][1] - s[0][1])).sum::<f64>() / dx,
         })

@@ -1,7 +1,8 @@
 //! Three dimensions (issue 30): the operators' lattice consistency on analytic fields in 3D
 //! for n = 0, 1, 2; box walls (a 2D box container lays the same boundary particles as the
 //! polyline tank it replaces); the 3D tank at rest holds its hydrostatic pressure; a 3D run
-//! is bit-identical on 1 and 2 threads; 3D case errors name their key.
+//! is bit-identical on 1 and 2 threads; 3D case errors name their key; the periodic Beltrami
+//! (ABC) flow: its balance at t = 0 converging at second order, and its exact decay.
 
 use sphi_core::case::{Case, PressureModel};
 use sphi_core::filters::kernel_table::KernelTable;
@@ -194,14 +195,59 @@ kind = "front"
 
 #[test]
 fn a_3d_tank_at_rest_holds_its_hydrostatic_pressure() {
-    let case = Case::from_toml_str(TANK_3D, &[]).unwrap();
+    // the box's five faces, three layers each (support 2h = 2.29 Δx), none on top
+    let w = sphi_core::setup::build::<3>(&Case::from_toml_str(TANK_3D, &[]).unwrap()).unwrap();
+    let p = w.particles();
+    assert!((0..p.len()).filter(|&i| p.kind[i].is_boundary()).all(|i| p.pos[i][2] <= 0.3 + 1e-9));
+    tank_at_rest(TANK_3D);
+}
+
+/// The 3D tank with its box wall replaced by five planes (the floor and four sides): the
+/// planes lay the lattice behind them within the domain box, and the water stays at rest.
+#[test]
+fn a_3d_tank_of_planes_holds_its_hydrostatic_pressure() {
+    let planes = [([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]), ([0.0, 0.0, 0.0], [1.0, 0.0, 0.0]), ([0.2, 0.0, 0.0], [-2.0, 0.0, 0.0]), ([0.0, 0.0, 0.0], [0.0, 1.0, 0.0]), ([0.0, 0.2, 0.0], [0.0, -1.0, 0.0])];
+    let walls: String = planes.iter().map(|(p, n)| format!("[[wall]]\nplane = {{ point = {p:?}, normal = {n:?} }}\n")).collect();
+    let text = TANK_3D.replace("[[wall]]\nbox = { min = [0.0, 0.0, 0.0], max = [0.2, 0.2, 0.3], open = [\"+z\"] }\n", &walls);
+    assert!(text.contains("plane") && !text.contains("box"));
+    let case = Case::from_toml_str(&text, &[]).unwrap();
+    let w = sphi_core::setup::build::<3>(&case).unwrap();
+    let (p, dx) = (w.particles(), case.particles.spacing);
+    // every boundary particle is behind a plane within the layers, the normal that plane's
+    // −n̂; the floor's (laid first, so a corner point is the floor's): every lattice point of
+    // the domain with −thickness < z < 0
+    let thick = 3.0 * dx; // the support 2h = 2.29 Δx: three layers
+    let mut floor = 0;
+    for i in (0..p.len()).filter(|&i| p.kind[i].is_boundary()) {
+        let x = p.pos[i];
+        let behind = planes.iter().find(|(q, n)| {
+            let n = Vector::<3>::from_row_slice(n).normalize();
+            let d = -(x - Vector::<3>::from_row_slice(q)).dot(&n);
+            d > 0.0 && d <= thick + 1e-9 && (p.normal[i] + n).norm() < 1e-12
+        });
+        assert!(behind.is_some(), "boundary particle at {x:?} (normal {:?}) is behind no plane", p.normal[i]);
+        floor += usize::from((p.normal[i] - Vector::<3>::new(0.0, 0.0, -1.0)).norm() < 1e-12);
+    }
+    // the domain [−0.1, 0.3]² in x, y: 16 × 16 columns, three layers under z = 0 (the side
+    // planes' particles reach down to the domain's bottom, z = −0.0875 m)
+    assert_eq!(floor, 16 * 16 * 3, "the floor's particles");
+    tank_at_rest(&text);
+    // a plane whose solid lies outside the domain box lays nothing: an error naming it
+    let e = Case::from_toml_str(&format!("{TANK_3D}[[wall]]\nplane = {{ point = [0.0, 0.0, -0.5], normal = [0.0, 0.0, 1.0] }}\n"), &[]).map(|c| sphi_core::setup::build::<3>(&c).err().map(|e| e.to_string()).unwrap_or_default()).unwrap();
+    assert!(e.contains("`wall[1].plane`") && e.contains("no boundary particles"), "{e}");
+    let e = Case::from_toml_str(&format!("{TANK_3D}[[wall]]\nplane = {{ point = [0.0, 0.0, 0.0], normal = [0.0, 0.0, 0.0] }}\n"), &[]).unwrap_err().to_string();
+    assert!(e.contains("`wall[1].plane.normal`"), "{e}");
+    let e = Case::from_toml_str(&format!("{TANK_3D}[[wall]]\nplane = {{ point = [0.0, 0.0], normal = [0.0, 0.0, 1.0] }}\n"), &[]).unwrap_err().to_string();
+    assert!(e.contains("`wall[1].plane.point`") && e.contains("3 components"), "{e}");
+}
+
+/// The tank of `text` at rest to its end: the probes read the hydrostatic state, none lost.
+fn tank_at_rest(text: &str) {
+    let case = Case::from_toml_str(text, &[]).unwrap();
     assert_eq!(case.physics.gravity, vec![0.0, 0.0, -9.81], "the 3D default gravity is down z");
     let mut w = sphi_core::setup::build::<3>(&case).unwrap();
     let fluid0 = w.particles().count(Kind::Fluid);
     assert_eq!(fluid0, 8 * 8 * 8);
-    // the tank's five faces, three layers each (support 2h = 2.29 Δx), none on top
-    let p = w.particles();
-    assert!((0..p.len()).filter(|&i| p.kind[i].is_boundary()).all(|i| p.pos[i][2] <= 0.3 + 1e-9));
     w.evaluate();
     let (mut t, mut samples) = (0.0, Vec::new());
     while t < case.time.end {
@@ -321,4 +367,82 @@ fn a_3d_box_wall_moves_with_its_table() {
         let d = b - a;
         assert!((d - Vector::<3>::new(0.0, 0.05 * t, 0.0)).norm() < 1e-12, "moved {d:?} in {t} s");
     }
+}
+
+/// The shipped 3D Beltrami case (cases/beltrami3d.toml) at `n`³ particles.
+fn beltrami(n: usize, end: f64) -> Case {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../cases/beltrami3d.toml")).unwrap();
+    Case::from_toml_str(&text, &[format!("particles.spacing={}", 1.0 / n as f64), format!("time.end={end}")]).unwrap()
+}
+
+/// The ABC flow's shape (U = 1, L = 1) at x and its Lagrangian acceleration
+/// Du/Dt = ∂u/∂t + (u·∇)u = −νk²u + ∇(|u|²/2): what −∇p/ρ + ν∇²u must give at t = 0.
+fn abc(x: &Vector<3>, nu: f64) -> (Vector<3>, Vector<3>) {
+    let k = 2.0 * std::f64::consts::PI;
+    let ((sx, cx), (sy, cy), (sz, cz)) = ((k * x[0]).sin_cos(), (k * x[1]).sin_cos(), (k * x[2]).sin_cos());
+    let u = Vector::<3>::new(sz + cy, sx + cz, sy + cx);
+    // (u·∇)u, component by component
+    let adv = Vector::<3>::new(u[1] * (-k * sy) + u[2] * (k * cz), u[0] * (k * cx) + u[2] * (-k * sz), u[0] * (-k * sx) + u[1] * (k * cy));
+    (u, adv - u * (nu * k * k))
+}
+
+/// The relative L2 error of the momentum equation's acceleration at t = 0 against the exact
+/// Lagrangian one, over every particle of the periodic lattice.
+fn beltrami_acceleration_error(w: &mut World<3>, nu: f64) -> f64 {
+    w.evaluate();
+    let p = w.particles();
+    let (mut err, mut norm) = (0.0, 0.0);
+    for i in 0..p.len() {
+        let (u, acc) = abc(&p.pos[i], nu);
+        assert!((p.vel[i] - u).norm() < 1e-12, "the set-up velocity is the exact field");
+        err += (w.rates.momentum[i].acc - acc).norm_squared();
+        norm += acc.norm_squared();
+    }
+    (err / norm).sqrt()
+}
+
+#[test]
+fn the_3d_beltrami_flow_is_balanced_and_decays_at_its_exact_rate() {
+    let case = beltrami(16, 0.2);
+    let nu = case.physics.nu;
+    // t = 0: the operators' −∇p/ρ + ν∇²u give the flow's Lagrangian acceleration (the
+    // pressure balancing the advection), converging at second order in Δx (h/Δx fixed)
+    let e24 = beltrami_acceleration_error(&mut sphi_core::setup::build::<3>(&beltrami(24, 0.2)).unwrap(), nu);
+    let mut w = sphi_core::setup::build::<3>(&case).unwrap();
+    let fluid0 = w.particles().count(Kind::Fluid);
+    assert_eq!(fluid0, 16 * 16 * 16);
+    let e16 = beltrami_acceleration_error(&mut w, nu);
+    let order = (e16 / e24).ln() / 1.5f64.ln();
+    // then to t = 0.2 s: the projection on the flow decays as exp(−νk²t)
+    let mut t = 0.0;
+    while t < case.time.end - 1e-12 {
+        w.step().unwrap();
+        t = w.state.clock.time;
+    }
+    let p = w.particles();
+    let e = (-nu * 4.0 * std::f64::consts::PI.powi(2) * t).exp();
+    let (mut uv, mut ee, mut d2) = (0.0, 0.0, 0.0);
+    for i in 0..p.len() {
+        let (u, _) = abc(&p.pos[i], nu);
+        uv += p.vel[i].dot(&u);
+        ee += u.norm_squared();
+        d2 += (p.vel[i] - u * e).norm_squared();
+    }
+    let (amp, l2) = (uv / ee / e, (d2 / (ee * e * e)).sqrt());
+    eprintln!("Beltrami: acceleration at t = 0 within {:.2}% (16³), {:.2}% (24³): order {order:.2}; 16³ at t = {t:.3} s: amplitude / exact {amp:.5}, velocity L2 {:.2}%", 100.0 * e16, 100.0 * e24, 100.0 * l2);
+    assert!(e24 < 0.035, "the t = 0 acceleration is {:.1}% off at 24³", 100.0 * e24);
+    assert!(order > 1.5, "the t = 0 acceleration error converges at order {order:.2}");
+    assert!((amp - 1.0).abs() < 0.01, "amplitude {amp} of the exact decay");
+    assert!(l2 < 0.03, "velocity L2 error {l2}");
+    assert_eq!(w.particles().count(Kind::Fluid), fluid0, "fluid lost");
+}
+#[test]
+fn the_beltrami_field_is_3d_only() {
+    let e = Case::from_toml_str(include_str!("../../../cases/taylor_green.toml"), &["initial.field=\"beltrami\"".into()]).unwrap_err().to_string();
+    assert!(e.contains("`initial.field`") && e.contains("dim = 3"), "{e}");
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../cases/beltrami3d.toml")).unwrap();
+    let e = Case::from_toml_str(&text, &["domain.periodic=[true, true, false]".into()]).unwrap_err().to_string();
+    assert!(e.contains("`initial.field`") && e.contains("periodic"), "{e}");
+    let e = Case::from_toml_str(&text, &["initial.field=\"taylor-green\"".into()]).unwrap_err().to_string();
+    assert!(e.contains("`initial.field`") && e.contains("2D only"), "{e}");
 }

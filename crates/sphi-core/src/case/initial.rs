@@ -56,6 +56,12 @@ pub enum InitialField {
     /// the mean level's up-crossing sits at `domain.min` x, as in `sphi.stream_wave`'s
     /// x = 0 at t = 0
     StreamWave,
+    /// the Arnold–Beltrami–Childress flow in a periodic cube of side L, k = 2π/L (3D):
+    /// u = U (sin kz + cos ky, sin kx + cos kz, sin ky + cos kx) (x, y, z from `domain.min`),
+    /// with ∇×u = k u, so u·∇u = ∇(|u|²/2) and p = −ρ0 (|u|² − 3U²)/2 balances it: the exact
+    /// decaying solution of the Navier–Stokes equations with u ∝ exp(−νk²t), p ∝
+    /// exp(−2νk²t) (docs/THEORY.md, "Three dimensions")
+    Beltrami,
 }
 
 impl Initial {
@@ -74,6 +80,14 @@ impl Initial {
             let (lx, ly) = (d.max[0] - d.min[0], d.max[1] - d.min[1]);
             if !(d.periodic[0] && d.periodic[1]) || (lx - ly).abs() > 1e-9 * lx {
                 return Err(invalid("initial.field", "\"taylor-green\" needs a square box periodic on both axes"));
+            }
+        }
+        if let Some(InitialField::Beltrami) = self.field {
+            let d = &case.domain;
+            let l = d.max[0] - d.min[0];
+            let cube = case.dim == 3 && (0..3).all(|k| d.periodic[k] && (d.max[k] - d.min[k] - l).abs() <= 1e-9 * l);
+            if !cube {
+                return Err(invalid("initial.field", "\"beltrami\" needs dim = 3 and a cube periodic on all three axes"));
             }
         }
         if self.field.is_some() && self.file.is_some() {

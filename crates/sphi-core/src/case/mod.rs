@@ -40,7 +40,7 @@ pub use probe::{Probe, ProbeKind};
 pub use sph::{Divergence, FallbackPair, Motion, ShiftingFreeSurface, ShiftingVelocity, Sph};
 pub use time::{Integrator, Time};
 pub use viscosity::{ViscousOperator, Viscosity};
-pub use wall::{BoxSolid, MotionKind, PistonProfile, Wall, WallBox, WallMesh, WallMotion, WallSide};
+pub use wall::{BoxSolid, MotionKind, PistonProfile, Wall, WallBox, WallMesh, WallMotion, WallPlane, WallSide};
 
 use keys::{line_of, located, one_line};
 use serde::{Deserialize, Serialize};
@@ -213,7 +213,7 @@ impl Case {
                 ("mixing", self.mixing.is_some()),
                 ("control_volume", self.control_volume.is_some()),
                 ("initial.file", self.initial.file.is_some()),
-                ("initial.field", self.initial.field.is_some()),
+                ("initial.field", self.initial.field.is_some_and(|f| f != InitialField::Beltrami)),
                 ("boundary.layout", self.boundary.layout == BoundaryLayout::Rows),
             ];
             if let Some((key, _)) = two_d_only.iter().find(|(_, set)| *set) {
@@ -232,8 +232,9 @@ impl Case {
         if let Some(cv) = &self.control_volume {
             cv.validate(self.dim)?;
         }
-        self.initial.validate(self)?;
+        // the forcing's lengths before the initial fields, which read gravity's components
         self.physics.validate_forcing(self.dim)?;
+        self.initial.validate(self)?;
         for (b, f) in self.fluid.iter().enumerate() {
             f.validate(b, self)?;
         }
@@ -288,7 +289,7 @@ impl Case {
     pub fn walls_and_fluid(&self) -> (Vec<Wall>, Vec<FluidBlock>) {
         let (mut walls, mut fluid) = (self.wall.clone(), self.fluid.clone());
         if let Some(f) = &self.flume {
-            walls.push(Wall { points: f.bed_points(self.particles.spacing), shape_box: None, stl: None, solid: WallSide::Right, layers: None, motion: None });
+            walls.push(Wall { points: f.bed_points(self.particles.spacing), shape_box: None, stl: None, plane: None, solid: WallSide::Right, layers: None, motion: None });
             fluid.push(FluidBlock {
                 min: vec![f.start, 0.0],
                 max: vec![f.end, f.depth],

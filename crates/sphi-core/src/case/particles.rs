@@ -24,7 +24,7 @@ impl ParticleSpec {
     pub(crate) fn validate(&self, case: &Case) -> Result<(), CaseError> {
         positive("particles.spacing", self.spacing)?;
         let (d, dx) = (&case.domain, self.spacing);
-        let span = (d.max[0] - d.min[0]).max(d.max[1] - d.min[1]);
+        let span = (0..d.max.len().min(d.min.len())).map(|a| d.max[a] - d.min[a]).fold(0.0, f64::max);
         if span / dx > 1e5 {
             return Err(invalid("particles.spacing", format!("{dx} gives more than 1e5 particles along the domain")));
         }

@@ -1,4 +1,4 @@
-//! `[[wall]]`: polyline walls and their prescribed motions.
+//! `[[wall]]`: polyline, box, plane and STL walls and their prescribed motions.
 
 use super::{check::*, invalid, Case, CaseError};
 use serde::{Deserialize, Serialize};
@@ -66,6 +66,29 @@ fn face(name: &str) -> Option<(usize, bool)> {
     Some((axis, upper))
 }
 
+/// A plane wall (2D: a line; 3D: a plane) through `point` with `normal` pointing into the
+/// fluid: its solid is the half-space behind it, clipped to the domain box (a bed, a slope).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallPlane {
+    /// a point of the plane (m)
+    pub point: Vec<f64>,
+    /// the normal, pointing away from the solid into the fluid (any length but zero)
+    pub normal: Vec<f64>,
+}
+
+impl WallPlane {
+    /// A finite point and a finite, non-zero normal of the case's dimension.
+    fn validate(&self, key: &str, case: &Case) -> Result<(), CaseError> {
+        components(&format!("{key}.point"), &self.point, case.dim)?;
+        components(&format!("{key}.normal"), &self.normal, case.dim)?;
+        if self.normal.iter().all(|v| *v == 0.0) {
+            return Err(invalid(format!("{key}.normal"), "must not be zero"));
+        }
+        Ok(())
+    }
+}
+
 /// A wall read from a triangulated surface (STL, ASCII or binary; 3D): a closed surface,
 /// its solid inside (an obstacle, default) or outside (a container).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -114,7 +137,7 @@ impl WallMesh {
     }
 }
 
-/// `[[wall]]`: a polyline (2D), box or STL (3D) wall, its boundary particles on the solid side.
+/// `[[wall]]`: a polyline (2D), box, plane or STL (3D) wall, its boundary particles on the solid side.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Wall {
@@ -127,6 +150,9 @@ pub struct Wall {
     /// a closed triangulated surface from an STL file instead (3D)
     #[serde(default)]
     pub stl: Option<WallMesh>,
+    /// a plane (a line in 2D) instead, its solid behind it within the domain box
+    #[serde(default)]
+    pub plane: Option<WallPlane>,
     /// which side of the direction of travel is solid (default right: a tank drawn
     /// counter-clockwise … down the left wall, along the bottom, up the right wall)
     #[serde(default)]
@@ -200,16 +226,17 @@ impl Wall {
     pub(crate) fn validate(&self, w: usize, case: &Case) -> Result<(), CaseError> {
         let wall = self;
         let key = format!("wall[{w}].points");
-        let given = [!wall.points.is_empty(), wall.shape_box.is_some(), wall.stl.is_some()];
+        let given = [!wall.points.is_empty(), wall.shape_box.is_some(), wall.stl.is_some(), wall.plane.is_some()];
         if given.iter().filter(|&&g| g).count() > 1 {
-            return Err(invalid(key, "give one of `points` (a polyline), `box` and `stl`"));
+            return Err(invalid(key, "give one of `points` (a polyline), `box`, `plane` and `stl`"));
         }
-        match (&wall.shape_box, &wall.stl) {
-            (Some(b), _) => b.validate(&format!("wall[{w}].box"), case)?,
-            (_, Some(m)) => m.validate(&format!("wall[{w}].stl"), case)?,
-            (None, None) if case.dim != 2 => return Err(invalid(key, "polyline walls are 2D: in 3D give a `box` or an `stl` surface")),
-            (None, None) if wall.points.len() < 2 => return Err(invalid(key, "a wall needs at least two points (or a `box`)")),
-            (None, None) => {}
+        match (&wall.shape_box, &wall.stl, &wall.plane) {
+            (Some(b), _, _) => b.validate(&format!("wall[{w}].box"), case)?,
+            (_, Some(m), _) => m.validate(&format!("wall[{w}].stl"), case)?,
+            (_, _, Some(pl)) => pl.validate(&format!("wall[{w}].plane"), case)?,
+            _ if case.dim != 2 => return Err(invalid(key, "polyline walls are 2D: in 3D give a `box`, a `plane` or an `stl` surface")),
+            _ if wall.points.len() < 2 => return Err(invalid(key, "a wall needs at least two points (or a `box` or a `plane`)")),
+            _ => {}
         }
         for p in &wall.points {
             components(&key, p, 2)?;

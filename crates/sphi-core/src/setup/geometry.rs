@@ -1,5 +1,6 @@
-//! Wall shapes: polylines (2D) and boxes (containers and obstacles, 2D or 3D): distance,
-//! the solid side and its normal, and boundary particles in rows along a polyline.
+//! Wall shapes: polylines (2D), boxes (containers and obstacles), planes (2D or 3D) and
+//! closed triangulated surfaces (3D): distance, the solid side and its normal, and boundary
+//! particles in rows along a polyline.
 
 use crate::case::{BoxSolid, Wall, WallSide};
 use crate::particles::Vector;
@@ -13,6 +14,9 @@ pub(crate) enum Shape<const D: usize> {
     Box { min: Vector<D>, max: Vector<D>, outside: bool, open: Vec<(usize, bool)> },
     /// a closed triangulated surface (3D), its solid inside or (`outside`) outside
     Mesh { mesh: Box<super::mesh::TriMesh>, outside: bool },
+    /// a plane through `point` with unit normal `n` into the fluid: the solid is the
+    /// half-space behind it within the domain box [lo, hi]
+    Plane { point: Vector<D>, n: Vector<D>, lo: Vector<D>, hi: Vector<D> },
 }
 
 /// The first two components of a D-vector as a 2D one.
@@ -23,7 +27,11 @@ fn to2<const D: usize>(x: &Vector<D>) -> Vector<2> {
 impl<const D: usize> Shape<D> {
     /// A case wall's shape (the case has checked that a polyline wall is 2D and an STL one
     /// 3D); an STL wall's surface is `mesh`, read by the caller.
-    pub fn of(wall: &Wall, mesh: Option<super::mesh::TriMesh>) -> Self {
+    pub fn of(wall: &Wall, mesh: Option<super::mesh::TriMesh>, domain: &crate::case::Domain) -> Self {
+        if let Some(pl) = &wall.plane {
+            let n: Vector<D> = crate::scheme::vector(&pl.normal);
+            return Shape::Plane { point: crate::scheme::vector(&pl.point), n: n / n.norm(), lo: crate::scheme::vector(&domain.min), hi: crate::scheme::vector(&domain.max) };
+        }
         match (&wall.shape_box, &wall.stl, mesh) {
             (Some(b), _, _) => Shape::Box {
                 min: crate::scheme::vector(&b.min),
@@ -50,6 +58,8 @@ impl<const D: usize> Shape<D> {
                 (lo, hi)
             }
             Shape::Box { min, max, .. } => (*min, *max),
+            // the plane's solid is clipped to the domain box
+            Shape::Plane { lo, hi, .. } => (*lo, *hi),
             Shape::Mesh { mesh, .. } => {
                 let (lo, hi) = mesh.bounds();
                 (crate::scheme::vector(&lo), crate::scheme::vector(&hi))
@@ -64,6 +74,7 @@ impl<const D: usize> Shape<D> {
             Shape::Polyline(pl) => pl.nearest(&to2(x)).0,
             Shape::Box { .. } => self.solid_depth(x).map_or(f64::INFINITY, |(d, _)| d),
             Shape::Mesh { mesh, .. } => mesh.signed_distance([x[0], x[1], x[2 % D]]).0.abs(),
+            Shape::Plane { point, n, .. } => (x - point).dot(n).abs(),
         }
     }
 
@@ -78,6 +89,13 @@ impl<const D: usize> Shape<D> {
                 let d = s.abs();
                 let solid = if *outside { s > 1e-12 } else { s < -1e-12 };
                 solid.then(|| (d, Vector::<D>::from_fn(|a, _| if a < 3 { (p[a] - c[a]) / d } else { 0.0 })))
+            }
+            Shape::Plane { point, n, lo, hi } => {
+                // behind the plane and within the domain box (closed: a lattice point on
+                // its face counts)
+                let d = -(x - point).dot(n);
+                let within = (0..D).all(|a| x[a] >= lo[a] - 1e-12 && x[a] <= hi[a] + 1e-12);
+                (d > 1e-12 && within).then(|| (d, -*n))
             }
             Shape::Polyline(pl) => {
                 let (d, n, rel) = pl.nearest(&to2(x));

@@ -101,8 +101,8 @@ impl InitialFields {
 
 /// Set the velocity, pressure and density of every fluid particle from an analytic field
 /// (the density from the closure's inverse equation of state, the mass ρ Δx²); a wave
-/// also leaves out the particles above its surface. Both fields are 2D (the case
-/// refuses them in 3D).
+/// also leaves out the particles above its surface. The Taylor–Green vortex and the wave are
+/// 2D, the Beltrami flow 3D (the case refuses the others).
 pub(crate) fn apply_field<const D: usize>(p: &mut crate::particles::Particles<D>, field: crate::case::InitialField, case: &crate::case::Case, closure: &crate::scheme::Closure) -> Result<(), CaseError> {
     use crate::case::InitialField;
     use crate::particles::Vector;
@@ -122,6 +122,19 @@ pub(crate) fn apply_field<const D: usize>(p: &mut crate::particles::Particles<D>
                 let (x, y) = (p.pos[i][0] - d.min[0], p.pos[i][1] - d.min[1]);
                 let u = super::planar::<D>(-u0 * (k * x).cos() * (k * y).sin(), u0 * (k * x).sin() * (k * y).cos());
                 set(p, i, u, -0.25 * rho0 * u0 * u0 * ((2.0 * k * x).cos() + (2.0 * k * y).cos()));
+            }
+        }
+        InitialField::Beltrami => {
+            let (k, u0) = (2.0 * std::f64::consts::PI / (d.max[0] - d.min[0]), case.initial.amplitude);
+            for i in fluid {
+                let r = |a: usize| k * (p.pos[i][a] - d.min[a]);
+                let ((sx, cx), (sy, cy), (sz, cz)) = (r(0).sin_cos(), r(1).sin_cos(), r(2 % D).sin_cos());
+                let mut u = Vector::<D>::zeros();
+                for (c, v) in [sz + cy, sx + cz, sy + cx].into_iter().enumerate().take(D) {
+                    u[c] = u0 * v;
+                }
+                let pr = -0.5 * rho0 * (u.norm_squared() - 3.0 * u0 * u0);
+                set(p, i, u, pr);
             }
         }
         InitialField::StreamWave => {

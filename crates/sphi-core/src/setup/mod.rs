@@ -203,7 +203,7 @@ pub fn build_from<const D: usize>(case: &Case, init: Option<&InitialFields>, mes
             }
             None => None,
         };
-        walls.push((k, Shape::of(wl, surface), layers as f64 * dx));
+        walls.push((k, Shape::of(wl, surface, &case.domain), layers as f64 * dx));
     }
     // count before allocating: a mistyped spacing must be an error, not an out-of-memory abort
     let fluid_estimate: f64 = case_fluid.iter().map(|f| (0..D).map(|a| (f.max[a] - f.min[a]) / dx + 1.0).product::<f64>()).sum();
@@ -304,12 +304,15 @@ pub fn build_from<const D: usize>(case: &Case, init: Option<&InitialFields>, mes
                 "box"
             } else if case_walls[*k].stl.is_some() {
                 "stl"
+            } else if case_walls[*k].plane.is_some() {
+                "plane"
             } else {
                 "points"
             };
             return Err(invalid(&format!("wall[{k}].{key}"), "the wall's extent is too large for the spacing".into()));
         }
         let (i0, i1): ([i64; D], [i64; D]) = (std::array::from_fn(|a| f0[a] as i64), std::array::from_fn(|a| f1[a] as i64 + 1));
+        let before = p.len();
         for i in index_box(i0, i1) {
             let x = lattice(i);
             // on a periodic axis the lattice inside the box is all there is: a wall drawn
@@ -329,6 +332,11 @@ pub fn build_from<const D: usize>(case: &Case, init: Option<&InitialFields>, mes
                     p.normal[last] = n;
                 }
             }
+        }
+        // a plane's solid is clipped to the domain box: one drawn at or beyond the box's
+        // face has none there
+        if case_walls[*k].plane.is_some() && p.len() == before {
+            return Err(invalid(&format!("wall[{k}].plane"), "lays no boundary particles: its solid (behind the plane, within its thickness) must lie inside the domain box; extend `domain` past the wall".into()));
         }
     }
     let d = &case.domain;
