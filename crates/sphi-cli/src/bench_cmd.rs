@@ -44,7 +44,9 @@ pub struct BenchArgs {
     /// Fewest timed steps per configuration
     #[arg(long, default_value_t = 3)]
     pub min_steps: u64,
-    /// Override a value of the case for every configuration (repeatable)
+    /// Override a value of the case for every configuration (repeatable), after the
+    /// method's keys: e.g. `--set sph.kernel=quintic-spline` for SPH-i in 3D, where the
+    /// rational kernel is inconsistent (docs/THEORY.md, "Three dimensions")
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
 }
@@ -129,8 +131,9 @@ impl Measurement {
 
 /// The benchmark case with its spacing scaled to about `fluid` fluid particles.
 fn scaled_case(text: &str, set: &[String], method: &[String], fluid: usize) -> Result<Case, CliError> {
-    let mut keys: Vec<String> = set.to_vec();
-    keys.extend_from_slice(method);
+    // the user's keys last: they change the method's too (`--set sph.kernel=...` for SPH-i)
+    let mut keys: Vec<String> = method.to_vec();
+    keys.extend_from_slice(set);
     let case = Case::from_toml_str(text, &keys).map_err(|e| CliError::Case(format!("benchmark case: {e}")))?;
     let n0 = match case.dim {
         3 => sphi_core::setup::build::<3>(&case).map(|w| w.particles().count(Kind::Fluid)),
@@ -277,4 +280,20 @@ pub fn run(a: &BenchArgs) -> Result<(), CliError> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `--set` comes after the method's keys: it can change an SPH-i method's kernel.
+    #[test]
+    fn the_users_keys_override_the_methods() {
+        let method = method_overrides("sphi-n1-21").unwrap();
+        let plain = scaled_case(BENCH_CASE, &[], &method, 3000).unwrap();
+        assert_eq!(plain.sph.kernel, "rational");
+        let set = scaled_case(BENCH_CASE, &["sph.kernel=\"quintic-spline\"".into()], &method, 3000).unwrap();
+        assert_eq!(set.sph.kernel, "quintic-spline");
+        assert_eq!(set.sph.order, 1, "the method's other keys stay");
+    }
 }
