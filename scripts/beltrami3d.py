@@ -38,6 +38,9 @@ METHODS = {
     # SPH-i n = 1 (the FIT, motion with ũ, lattice correction) with the shipped method's parts
     "sphi-1": ["sph.kernel=quintic-spline", "sph.neighbours=57", "sph.fit=true", "sph.order=1",
                "sph.lattice_correction=true", "sph.motion=smoothed"],
+    # the same with the energy-conserving divergence (u_i − u_j: the partner of (5.20))
+    "sphi-1-div": ["sph.kernel=quintic-spline", "sph.neighbours=57", "sph.fit=true", "sph.order=1",
+                   "sph.lattice_correction=true", "sph.motion=smoothed", "sph.divergence=defiltered"],
     # standard WCSPH, no shifting, no density diffusion
     "wcsph": ["sph.shifting=0.0", "pressure.delta=0.0"],
 }
