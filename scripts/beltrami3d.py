@@ -31,10 +31,13 @@ CASE = ROOT / "cases" / "beltrami3d.toml"
 
 # the keys each method changes from the shipped case
 METHODS = {
-    # the shipped method: the Taylor–Green case's, Wendland C2 at N_n = 50
+    # the shipped method: the Taylor–Green case's, Wendland C2 at N_n = 50, Morris's term
+    # normalised and de-filtered (u − βL(u): its smoothing error βk² out; since 2026-12-24)
     "delta-plus": [],
-    # the same with Morris's term not normalised (the case until 2026-12-23: a decay-rate floor)
-    "delta-plus-raw": ["viscosity.normalise=false"],
+    # the same not de-filtered (the case on 2026-12-23), and not normalised either (before:
+    # a decay-rate floor)
+    "delta-plus-norm": ["viscosity.defilter=false"],
+    "delta-plus-raw": ["viscosity.normalise=false", "viscosity.defilter=false"],
     # the same with the quintic spline (the 2D Taylor–Green case's kernel) at N_n = 57
     "delta-plus-quintic": ["sph.kernel=quintic-spline", "sph.neighbours=57"],
     # SPH-i n = 1 (the FIT, motion with ũ, lattice correction) with the shipped method's parts

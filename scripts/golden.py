@@ -62,13 +62,16 @@ RUNS = {
     "hydrostatic_n0_pressure": ("hydrostatic", ["time.end=0.035", "sph.order=0", "sph.kernel=wendland-c2",
                                                 "sph.neighbours=21", "pressure.delta=0.0", "physics.nu=1e-3"]),
     "periodic_tg": (None, []),
-    # the shipped Taylor–Green case (gradient correction, Morris, shifting at max|u|), and
-    # SPH-i n = 1 on it (Morris with w at n = 1)
+    # the shipped Taylor–Green case (gradient correction, Morris de-filtered, shifting at
+    # max|u|); the same with Morris's raw term (the case until 2026-12-24), and
+    # SPH-i n = 1 on that (Morris with w at n = 1)
     "taylor_green": ("taylor_green", ["time.end=0.05", "particles.spacing=0.025"]),
+    "taylor_green_raw": ("taylor_green", ["time.end=0.05", "particles.spacing=0.025", "viscosity.defilter=false"]),
     "taylor_green_sphi1": ("taylor_green", ["time.end=0.05", "particles.spacing=0.025", "sph.fit=true", "sph.order=1",
-                                            "sph.lattice_correction=true", "sph.motion=smoothed"]),
+                                            "sph.lattice_correction=true", "sph.motion=smoothed", "viscosity.defilter=false"]),
     # Morris's term normalised by its moment (the 3D Beltrami case's; 2D here)
-    "taylor_green_normalised": ("taylor_green", ["time.end=0.05", "particles.spacing=0.025", "viscosity.normalise=true"]),
+    "taylor_green_normalised": ("taylor_green", ["time.end=0.05", "particles.spacing=0.025", "viscosity.defilter=false",
+                                                 "viscosity.normalise=true"]),
     # the gradient correction at a free surface (left out below the full-support completeness)
     "dambreak_sphi1_gc": ("dambreak", ["time.end=0.025"] + SPHI_I + ["sph.order=1", "sph.divergence=defiltered",
                                                                       "sph.gradient_correction=true"]),

@@ -39,15 +39,21 @@ CASE = ROOT / "cases" / "taylor_green.toml"
 
 # the keys each method changes from the shipped case
 METHODS = {
-    # the shipped method: WCSPH + δ-SPH + Morris viscosity + shifting at the largest |u| +
-    # the per-particle gradient correction of ∇·u, quintic spline N_n = 21, Verlet, from a
-    # lattice jittered by ±0.1 Δx
+    # the shipped method: WCSPH + δ-SPH + Morris viscosity (de-filtered) +
+    # shifting at the largest |u| + the per-particle gradient correction of ∇·u, quintic
+    # spline N_n = 21, Verlet, from a lattice jittered by ±0.1 Δx
     "delta-plus": [],
     # the same from the square lattice (the shipped start until 2026-12-23: a jump of the
     # amplitude error in the first 0.3 s, docs/THEORY.md)
     "delta-plus-lattice": ["particles.jitter=0"],
     # the same at c = 20 U (Ma 0.05): the compressibility error a quarter
     "delta-plus-c20": ["physics.c=20"],
+    # the same with Morris's raw term (the shipped method until 2026-12-24: its smoothing
+    # error βk² is left; docs/THEORY.md, "De-filtering Morris's term"); the raw term at the
+    # de-filtered term's viscous Δt limit (0.125/1.93); de-filtered and normalised
+    "delta-plus-raw": ["viscosity.defilter=false"],
+    "delta-plus-raw-dt": ["viscosity.defilter=false", "time.viscous=0.0648"],
+    "delta-plus-defilter-norm": ["viscosity.normalise=true"],
     # the same without the gradient correction
     "delta-plus-nogc": ["sph.gradient_correction=false"],
     # the shipped method until 2026-12-21: Wendland C2 at N_n = 28, no gradient correction
@@ -58,9 +64,9 @@ METHODS = {
     # until 2026-12-18)
     "delta-plus-pc": ["time.integrator=predictor-corrector"],
     # the same with the thesis's viscous stress (5.22) instead of Morris's operator
-    "delta-plus-stress": ["viscosity.operator=stress"],
+    "delta-plus-stress": ["viscosity.operator=stress", "viscosity.defilter=false"],
     # shifting as Lind et al. (each particle's |u|), Wendland C2 N_n = 21: sphi's earlier best
-    "shift-local": ["sph.shifting_velocity=local", "sph.shifting=2.0", "viscosity.operator=stress",
+    "shift-local": ["sph.shifting_velocity=local", "sph.shifting=2.0", "viscosity.operator=stress", "viscosity.defilter=false",
                     "sph.kernel=wendland-c2", "sph.neighbours=21", "sph.fit=true", "time.cfl=0.2"],
     # standard WCSPH, no shifting, no density diffusion
     "wcsph": ["sph.shifting=0.0", "pressure.delta=0.0"],

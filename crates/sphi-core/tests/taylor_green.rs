@@ -135,7 +135,23 @@ fn the_jitter_is_bounded_deterministic_and_refused_from_half_a_spacing() {
 fn standard_wcsph_loses_the_vortex() {
     let Measures { rate, l1, .. } = taylor_green(&["sph.shifting=0.0", "pressure.delta=0.0"]);
     eprintln!("WCSPH at 32²: decay-rate error {rate:+.4}, L1 {l1:.4}");
-    // at t = 0.5 s from the jittered lattice its L1 is 8.1%, twenty times the shipped
-    // method's 0.40% (at 100² it loses the vortex by t = 1 s: L1 15%)
+    // at t = 0.5 s from the jittered lattice its L1 is 8.0%, forty times the shipped
+    // method's 0.22% (at 100² it loses the vortex by t = 1 s: L1 15%)
     assert!(rate.abs() > 0.1 || l1 > 0.05, "decay-rate error {rate}, L1 {l1}");
+}
+
+/// Morris's raw term is short of ν∇²u by its smoothing error βk² (1.6% at 32²), which the
+/// amplitude error's growth shows (measured +0.81%/s, less than βk² 2νk² = 2.4%/s: the
+/// particles' disorder dissipates too); de-filtered (the case's `viscosity.defilter`) the
+/// growth is −0.37%/s, and a β twice too large would make it −1.5%/s (docs/THEORY.md,
+/// "De-filtering Morris's term").
+#[test]
+fn the_defiltered_viscous_term_takes_out_the_amplitude_errors_growth() {
+    let raw = taylor_green(&["viscosity.defilter=false"]);
+    let shipped = taylor_green(&[]);
+    let growth = |m: &Measures| line(&m.ts, &m.amp).0;
+    let (g_raw, g_de) = (growth(&raw), growth(&shipped));
+    eprintln!("amplitude error's growth at 32²: raw {g_raw:+.5}/s, de-filtered {g_de:+.5}/s");
+    assert!(g_raw > 4e-3, "the raw term's deficit is not seen: {g_raw}");
+    assert!(g_de.abs() < 0.6 * g_raw, "raw {g_raw}, de-filtered {g_de}");
 }

@@ -42,19 +42,18 @@ fn morris_laplacian_holds_on_a_disordered_arrangement_at_every_order() {
     }
 }
 
-/// Morris's term of the shear wave u = (sin kz, 0, 0) on the Beltrami case's 3D arrangement
-/// (Wendland C2, N_n 50, 12³ periodic), jittered by ±`jitter` Δx, projected on ν∇²u =
-/// −νk² u: 1 for an exact operator.
-fn shear_ratio_3d(jitter: f64, normalise: bool) -> f64 {
-    let sets = [format!("particles.spacing={}", 1.0 / 12.0), format!("particles.jitter={jitter}"), format!("viscosity.normalise={normalise}")];
-    let case = sphi_core::case::Case::from_toml_str(include_str!("../../../cases/beltrami3d.toml"), &sets).unwrap();
-    let mut w = sphi_core::setup::build::<3>(&case).unwrap();
+/// Morris's term of the shear wave u = (sin k x_{D−1}, 0, …), k = 2π, on the arrangement
+/// a case (`text`, with `sets`) lays, projected on ν∇²u = −νk² u: 1 for an exact operator.
+/// Density, mass and pressure uniform (the cases' masses follow their initial pressure
+/// fields).
+fn shear_ratio<const D: usize>(text: &str, sets: &[String]) -> f64 {
+    let case = sphi_core::case::Case::from_toml_str(text, sets).unwrap();
+    let mut w = sphi_core::setup::build::<D>(&case).unwrap();
     let (k, nu, rho0) = (2.0 * std::f64::consts::PI, case.physics.nu, case.physics.rho0);
     let p = &mut w.state.particles;
     for i in 0..p.len() {
-        p.vel[i] = Vector::<3>::new((k * p.pos[i][2]).sin(), 0.0, 0.0);
-        p.rho[i] = rho0;
-        p.p[i] = 0.0;
+        p.vel[i] = Vector::<D>::from_fn(|a, _| if a == 0 { (k * p.pos[i][D - 1]).sin() } else { 0.0 });
+        (p.rho[i], p.mass[i], p.p[i]) = (rho0, rho0 * case.particles.spacing.powi(D as i32), 0.0);
     }
     w.evaluate();
     let p = &w.state.particles;
@@ -64,6 +63,13 @@ fn shear_ratio_3d(jitter: f64, normalise: bool) -> f64 {
         den += -nu * k * k * p.vel[i].norm_squared();
     }
     num / den
+}
+
+/// [`shear_ratio`] on the Beltrami case's 3D arrangement (Wendland C2, N_n 50, 12³
+/// periodic) jittered by ±`jitter` Δx, the raw term or normalised.
+fn shear_ratio_3d(jitter: f64, normalise: bool) -> f64 {
+    let sets = [format!("particles.spacing={}", 1.0 / 12.0), format!("particles.jitter={jitter}"), format!("viscosity.normalise={normalise}"), "viscosity.defilter=false".into()];
+    shear_ratio::<3>(include_str!("../../../cases/beltrami3d.toml"), &sets)
 }
 
 /// With the small support of Wendland C2 at N_n 50 in 3D (radius 2.3 Δx) the term is weaker
@@ -85,4 +91,35 @@ fn normalising_a_term_that_is_not_morris_is_refused() {
         .expect_err("normalise with the stress operator accepted")
         .to_string();
     assert!(e.contains("viscosity.normalise"), "{e}");
+}
+
+/// [`shear_ratio`] on the Taylor–Green case's arrangement (quintic spline, N_n 21, n²
+/// periodic) jittered by ±`jitter` Δx.
+fn shear_ratio_2d(n: usize, jitter: f64, defilter: bool, normalise: bool) -> f64 {
+    let sets = [format!("particles.spacing={}", 1.0 / n as f64), format!("particles.jitter={jitter}"), format!("viscosity.defilter={defilter}"), format!("viscosity.normalise={normalise}")];
+    shear_ratio::<2>(include_str!("../../../cases/taylor_green.toml"), &sets)
+}
+
+/// On the lattice Morris's term (normalised: the lattice's own second moment, 1.0005 of the
+/// continuum's at h = 1.29 Δx, divided out) is short of ν∇²u by its smoothing error βk²,
+/// second order; of the de-filtered velocity u − βL(u) it is short by O(h⁴) (measured
+/// −3.1e-2, −7.7e-3, −1.9e-3 raw; −1.3e-3, −8.7e-5, −6.3e-6 de-filtered at 16², 32², 64²)
+/// (docs/THEORY.md, "De-filtering Morris's term").
+#[test]
+fn the_defiltered_morris_term_converges_at_fourth_order() {
+    let errors = |defilter| [16, 32, 64].map(|n| (shear_ratio_2d(n, 0.0, defilter, true) - 1.0).abs());
+    let (raw, de) = (errors(false), errors(true));
+    let order = |e: [f64; 3]| (e[0] / e[2]).log2() / 2.0;
+    eprintln!("|ratio − 1| at 16², 32², 64²: raw {raw:?} (order {:.2}), de-filtered {de:?} (order {:.2})", order(raw), order(de));
+    assert!((1.7..2.3).contains(&order(raw)), "raw order {}", order(raw));
+    assert!(order(de) > 3.5, "de-filtered order {}", order(de));
+    assert!(de[1] < 0.05 * raw[1], "32²: {} against {}", de[1], raw[1]);
+}
+
+#[test]
+fn defiltering_a_term_that_is_not_morris_is_refused() {
+    let e = sphi_core::case::Case::from_toml_str(include_str!("../../../cases/taylor_green.toml"), &["viscosity.operator=stress".into(), "viscosity.defilter=true".into()])
+        .expect_err("defilter with the stress operator accepted")
+        .to_string();
+    assert!(e.contains("viscosity.defilter"), "{e}");
 }

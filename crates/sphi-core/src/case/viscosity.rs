@@ -41,11 +41,15 @@ pub struct Viscosity {
     /// (`scheme::LaminarViscosity`); needs `operator = "morris"`
     #[serde(default)]
     pub normalise: bool,
+    /// Morris's term of the de-filtered velocity u − β L(u), β = M₂/(4D): its smoothing
+    /// error β∇⁴u taken out (`scheme::LaminarViscosity`); needs `operator = "morris"`
+    #[serde(default)]
+    pub defilter: bool,
 }
 
 impl Default for Viscosity {
     fn default() -> Self {
-        Viscosity { operator: ViscousOperator::Stress, artificial: 0.0, artificial_all_pairs: false, artificial_walls: true, smagorinsky: 0.0, normalise: false }
+        Viscosity { operator: ViscousOperator::Stress, artificial: 0.0, artificial_all_pairs: false, artificial_walls: true, smagorinsky: 0.0, normalise: false, defilter: false }
     }
 }
 
@@ -58,6 +62,9 @@ impl Viscosity {
         }
         if self.normalise && self.operator != ViscousOperator::Morris {
             return Err(invalid("viscosity.normalise", "normalises Morris's term: set viscosity.operator = \"morris\"".to_string()));
+        }
+        if self.defilter && self.operator != ViscousOperator::Morris {
+            return Err(invalid("viscosity.defilter", "de-filters Morris's term: set viscosity.operator = \"morris\"".to_string()));
         }
         nonneg("viscosity.artificial", self.artificial)
     }

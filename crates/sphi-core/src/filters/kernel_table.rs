@@ -174,6 +174,21 @@ impl KernelTable {
         self.same = self.phi_is_w();
     }
 
+    /// ∫ g(q, w, w') d^Dq over the support in units of h (S_D ∫ q^{D−1} g dq, the midpoint
+    /// rule on 10 points per table interval): the moments the scheme parts take their
+    /// constants from.
+    pub fn radial_integral<const D: usize>(&self, g: impl Fn(f64, &KernelValues) -> f64) -> f64 {
+        let n = self.table.len() * 10;
+        let dq = self.table.len() as f64 / self.inv_dq / n as f64;
+        let sum: f64 = (0..n)
+            .map(|k| {
+                let q = (k as f64 + 0.5) * dq;
+                q.powi(D as i32 - 1) * g(q, &self.eval(q))
+            })
+            .sum();
+        crate::filters::filter::sphere_area(D) * sum * dq
+    }
+
     /// Support radius in units of h.
     pub fn support(&self) -> f64 {
         self.support
@@ -222,6 +237,19 @@ mod tests {
     use super::*;
     use crate::filters::filter::Deconvolution;
     use crate::KernelSpec;
+
+    #[test]
+    fn the_radial_integral_gives_the_kernels_moments() {
+        // ∫ w = 1 (normalised), ∫ q² w = S_D J_1 of the filter (3.56), ∫ q w' = −D (by parts)
+        for spec in [KernelSpec::QuinticSpline, KernelSpec::WendlandC2] {
+            let w = ConvolutionFilter::from_spec(&spec, 2).unwrap();
+            let m2 = crate::filters::filter::sphere_area(2) * w.moment(1);
+            let t = KernelTable::new(&DeconvolutionFilter::new(w, 0, Deconvolution::Exact).unwrap());
+            assert!((t.radial_integral::<2>(|_, v| v.w) - 1.0).abs() < 1e-6);
+            assert!((t.radial_integral::<2>(|q, v| q * q * v.w) / m2 - 1.0).abs() < 1e-6);
+            assert!((t.radial_integral::<2>(|q, v| q * v.dw) + 2.0).abs() < 1e-6);
+        }
+    }
 
     #[test]
     fn order_zero_tables_take_the_two_value_path_with_the_same_bits() {

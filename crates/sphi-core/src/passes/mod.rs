@@ -9,6 +9,7 @@ pub mod dit;
 pub mod fit;
 pub mod rates;
 pub mod terms;
+pub mod viscous_defilter;
 
 use crate::filters::kernel_table::{pair_distance, KernelTable, KernelValues};
 use crate::neighbours::Periodicity;
@@ -134,6 +135,16 @@ impl<'a, const D: usize> PairKernel<'a, D> {
     pub fn new(side: &'a [Packed<D>], per: &'a Periodicity<D>, table: &'a KernelTable, h: f64, blend: FallbackPair) -> Self {
         let phi_is_w = table.phi_is_w_everywhere();
         PairKernel { side, per, table, h, inv_h: 1.0 / h, inv_hd1: 1.0 / h.powi(D as i32 + 1), blend, phi_is_w }
+    }
+
+    /// The smoothing length h.
+    pub fn h(&self) -> f64 {
+        self.h
+    }
+
+    /// w(0) h^{−D}: a particle's own weight in Σ_j w_ij dΩ_j.
+    pub fn w0(&self) -> f64 {
+        self.table.eval(0.0).w / self.h.powi(D as i32)
     }
 
     /// θ_ij: min(θ_i, θ_j) (pair-symmetric: the pair forces stay equal and opposite) or θ_i

@@ -36,6 +36,14 @@ pub struct Neighbourhood<'a, const D: usize> {
     pub continuity: &'a [ContinuityRate<D>],
     /// C_i of [`crate::passes::correction`] (empty unless G(p|φ) is corrected)
     pub correction: &'a [Matrix<D>],
+    /// β L(u)_i of [`crate::passes::viscous_defilter`] (empty unless Morris's term is
+    /// de-filtered)
+    pub viscous_offset: &'a [Vector<D>],
+}
+
+impl<const D: usize> Neighbourhood<'static, D> {
+    /// Nothing besides the packed fields (a pass before the DIT).
+    pub const EMPTY: Self = Neighbourhood { normal: &[], continuity: &[], correction: &[], viscous_offset: &[] };
 }
 
 /// A term of pass A: dρ/dt (5.29), the right-hand side of κ_s dp/dt (5.30), ∇u and σ.

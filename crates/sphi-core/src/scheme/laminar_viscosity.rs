@@ -26,21 +26,71 @@ use crate::passes::terms::{Channels, MomentumTerms, PairView};
 /// term is as much too weak, which the flow's decay showed as a floor (docs/THEORY.md,
 /// "Three dimensions"). Per particle, so no longer pair-antisymmetric: the viscous forces
 /// no longer sum to zero exactly.
+///
+/// With `beta` > 0 (`viscosity.defilter`) the term is taken of the de-filtered velocity
+/// u − β L(u), L the operator itself with ν = 1 ([`crate::passes::viscous_defilter`], a pass
+/// before the DIT). On a full support L(u) = ∇²u + β∇⁴u + O(h⁴) with β = M₂/(4D), M₂ =
+/// ∫ r² w d^Dr (the fourth-order term of u_j − u_i against ∫ r_a r_b r_c r_d w'/r =
+/// −(δ_ab δ_cd + δ_ac δ_bd + δ_ad δ_bc) M₂/D): a Fourier mode's viscous decay is short by
+/// βk² (0.68% for the Taylor–Green vortex at 50²), and L(u − βL(u)) = ∇²u + O(h⁴)
+/// (docs/THEORY.md, "De-filtering Morris's term"). Still pair-antisymmetric (without
+/// `normalised`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LaminarViscosity {
     /// ν (m²/s)
     pub nu: f64,
     /// divide by the moment m_i of the current arrangement
     pub normalised: bool,
+    /// β = M₂/(4D) (m²) of the de-filtered velocity u − βL(u); 0: the raw term
+    pub beta: f64,
+    /// the factor by which de-filtering raises the operator's largest eigenvalue, 1 + βλ_max
+    /// (λ_max ≤ 4 ∫ |w'|/r d^Dr, the bound of its most oscillatory mode): the viscous Δt
+    /// limit divides by it. Verlet's leapfrog amplifies a damped mode's odd–even parasite
+    /// by about 1 + Δt νλ a step, so the margin matters: the Taylor–Green vortex at 200²
+    /// with the raw term's Δt and the de-filtered term grew grid-scale noise to 1.7 m/s by
+    /// t = 1 s (docs/THEORY.md)
+    pub stiffness: f64,
 }
 
 impl LaminarViscosity {
-    /// The pair's term m_j (μ_i + μ_j)/(ρ_i ρ_j) (dw/dr)/r (u_i − u_j) (ũ_j for a wall partner).
+    /// The term of ν from the kernel `table` at smoothing length h, normalised and de-filtered
+    /// as asked.
+    pub fn new<const D: usize>(nu: f64, normalised: bool, defilter: bool, table: &crate::filters::kernel_table::KernelTable, h: f64) -> Self {
+        if !defilter {
+            return LaminarViscosity { nu, normalised, beta: 0.0, stiffness: 1.0 };
+        }
+        let beta = table.radial_integral::<D>(|q, v| q * q * v.w) * h * h / (4.0 * D as f64);
+        let lambda = 4.0 * table.radial_integral::<D>(|q, v| v.dw.abs() / q) / (h * h);
+        LaminarViscosity { nu, normalised, beta, stiffness: 1.0 + beta * lambda }
+    }
+
+    /// The pair's weight m_j ν (ρ_i + ρ_j)/(ρ_i ρ_j) (dw/dr)/r and u_j (ũ_j, the no-slip
+    /// ghost velocity, for a wall partner).
+    #[inline(always)]
+    fn weight<const D: usize>(v: &PairView<D>, nu: f64) -> (f64, Vector<D>) {
+        let (si, sj) = (v.si, v.sj);
+        let u_j = if sj.kind.is_boundary() { sj.vel_s } else { sj.vel };
+        (sj.mass * nu * (si.rho + sj.rho) / (si.rho * sj.rho) * v.q.dw_r, u_j)
+    }
+
+    /// L(u)_i's pair term, ν = 1.
+    #[inline(always)]
+    pub fn operator_pair<const D: usize>(v: &PairView<D>) -> Vector<D> {
+        let (w, u_j) = Self::weight(v, 1.0);
+        (v.si.vel - u_j) * w
+    }
+
+    /// The pair's term m_j (μ_i + μ_j)/(ρ_i ρ_j) (dw/dr)/r (u_i − u_j).
     #[inline(always)]
     fn term<const D: usize>(&self, v: &PairView<D>) -> Vector<D> {
-        let (si, sj, q) = (v.si, v.sj, v.q);
-        let u_j = if sj.kind.is_boundary() { sj.vel_s } else { sj.vel };
-        (si.vel - u_j) * (sj.mass * self.nu * (si.rho + sj.rho) / (si.rho * sj.rho) * q.dw_r)
+        let (w, u_j) = Self::weight(v, self.nu);
+        if self.beta > 0.0 {
+            // (u_i − βL_i) − (u_j − βL_j); a wall's ghost velocity is not de-filtered
+            let off = &v.nb.viscous_offset;
+            let o_j = if v.sj.kind.is_boundary() { Vector::<D>::zeros() } else { off[v.j] };
+            return ((v.si.vel - off[v.i]) - (u_j - o_j)) * w;
+        }
+        (v.si.vel - u_j) * w
     }
 }
 

@@ -85,7 +85,7 @@ pub(crate) fn vector<const D: usize>(a: &[f64]) -> Vector<D> {
 
 impl<const D: usize> Scheme<D> {
     /// The scheme a (validated) case describes, with its smoothing length h.
-    pub fn from_case(case: &Case, h: f64) -> Self {
+    pub fn from_case(case: &Case, h: f64, table: &crate::filters::kernel_table::KernelTable) -> Self {
         let c = case.sound_speed();
         let (ph, s, pr, vi) = (&case.physics, &case.sph, &case.pressure, &case.viscosity);
         let dx = case.particles.spacing;
@@ -108,7 +108,7 @@ impl<const D: usize> Scheme<D> {
             pressure_gradient: PressureGradient { clamp_tension: pr.clamp_tension, corrected: s.pressure_gradient_correction },
             // with Morris's operator ν is its pair term, and σ carries an eddy viscosity only
             viscosity: Viscosity::new(if vi.operator == ViscousOperator::Morris { 0.0 } else { ph.nu }, vi.smagorinsky, dx),
-            laminar: (vi.operator == ViscousOperator::Morris && ph.nu > 0.0).then_some(LaminarViscosity { nu: ph.nu, normalised: vi.normalise }),
+            laminar: (vi.operator == ViscousOperator::Morris && ph.nu > 0.0).then(|| LaminarViscosity::new::<D>(ph.nu, vi.normalise, vi.defilter, table, h)),
             artificial_viscosity: (vi.artificial > 0.0).then_some(ArtificialViscosity {
                 alpha: vi.artificial,
                 c,
@@ -146,7 +146,8 @@ impl<const D: usize> Scheme<D> {
     /// LES), for the viscous Δt limit; 0 for an inviscid scheme.
     pub fn max_viscosity(&self, pt: &crate::particles::Particles<D>, rates: &crate::passes::rates::Rates<D>) -> f64 {
         use rayon::prelude::*;
-        let laminar = self.laminar.map_or(0.0, |l| l.nu);
+        // de-filtered, Morris's operator is stiffer by its factor
+        let laminar = self.laminar.map_or(0.0, |l| l.nu * l.stiffness);
         let Some(v) = &self.viscosity else { return laminar };
         let mut nu = v.nu;
         if v.smagorinsky > 0.0 {
@@ -179,7 +180,12 @@ impl<const D: usize> Scheme<D> {
             v.push(format!("pressure diffusion: α = {} m²/s, γ = {}", p.alpha, p.heat_ratio));
         }
         if let Some(l) = &self.laminar {
-            v.push(format!("viscosity: ν = {} m²/s, Morris's operator{}", l.nu, if l.normalised { ", normalised" } else { "" }));
+            v.push(format!(
+                "viscosity: ν = {} m²/s, Morris's operator{}{}",
+                l.nu,
+                if l.normalised { ", normalised" } else { "" },
+                if l.beta > 0.0 { format!(", de-filtered (β = {:.4e} m²)", l.beta) } else { String::new() }
+            ));
         }
         if let Some(vi) = &self.viscosity {
             v.push(format!("viscosity: ν = {} m²/s{}", vi.nu, if vi.smagorinsky > 0.0 { format!(", Smagorinsky C_s = {}", vi.smagorinsky) } else { String::new() }));

@@ -76,7 +76,7 @@ pub fn periodic_box(nx: usize, ny: usize, dx: f64, case: &Case, h: f64, table: K
 
 /// [`periodic_box`] in D dimensions: `n[a]` particles along axis a, x fastest.
 pub fn periodic_lattice<const D: usize>(n: [usize; D], dx: f64, case: &Case, h: f64, table: KernelTable, periodic: [bool; D]) -> World<D> {
-    let mut model = crate::setup::model::<D>(case, h, table.eval(0.0).w, Vec::new());
+    let mut model = crate::setup::model::<D>(case, h, &table, Vec::new());
     model.guards = GuardRules::none();
     let rho0 = model.scheme.rho0;
     let mut p = Particles::<D>::default();

@@ -111,10 +111,11 @@ fn index_box<const D: usize>(lo: [i64; D], hi: [i64; D]) -> impl Iterator<Item =
     })
 }
 
-/// The model a (validated) case describes, with smoothing length h, the kernel table's
-/// w(0) and the walls' motions: every part built from its case table.
-pub fn model<const D: usize>(case: &Case, h: f64, w0: f64, motions: Vec<(i32, Prescribed<D>)>) -> Model<D> {
-    let scheme = Scheme::<D>::from_case(case, h);
+/// The model a (validated) case describes, with smoothing length h, the kernel table and
+/// the walls' motions: every part built from its case table.
+pub fn model<const D: usize>(case: &Case, h: f64, table: &KernelTable, motions: Vec<(i32, Prescribed<D>)>) -> Model<D> {
+    let scheme = Scheme::<D>::from_case(case, h, table);
+    let w0 = table.eval(0.0).w;
     let d = &case.domain;
     let (g, ph) = (&case.guards, &case.physics);
     let guards = GuardRules {
@@ -352,7 +353,7 @@ pub fn build_from<const D: usize>(case: &Case, init: Option<&InitialFields>, mes
     }
     let d = &case.domain;
     let periodic = Periodicity { lo, period: std::array::from_fn(|a| if d.periodic[a] { Some(d.max[a] - d.min[a]) } else { None }) };
-    let model = model(case, h, table.eval(0.0).w, motions(case, &case_walls));
+    let model = model(case, h, &table, motions(case, &case_walls));
     let mut world = World::new(p, model, table, periodic, s.neighbour_search.build());
     world.reorder_every = case.particles.reorder_every;
     world.neighbour_skin = s.neighbour_skin;

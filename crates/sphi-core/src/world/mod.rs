@@ -51,6 +51,8 @@ struct Workspaces<const D: usize> {
     sigma_wall: Vec<Matrix<D>>,
     /// C_i of the corrected pressure gradient (`sph.pressure_gradient_correction`)
     correction: Vec<Matrix<D>>,
+    /// β L(u)_i of the de-filtered Morris term (`viscosity.defilter`)
+    viscous_offset: Vec<crate::particles::Vector<D>>,
     shifts: ShiftWork<D>,
     guards: GuardWork<D>,
     reorder: Reorder<D>,
@@ -157,7 +159,7 @@ impl<const D: usize> World<D> {
     /// (they do not grow with the particles).
     pub fn memory_bytes(&self) -> usize {
         let w = &self.work;
-        let work = bytes_of(&w.vol) + bytes_of(&w.packed) + w.wall.memory_bytes() + bytes_of(&w.sigma_wall) + w.shifts.memory_bytes() + w.guards.memory_bytes() + w.reorder.memory_bytes();
+        let work = bytes_of(&w.vol) + bytes_of(&w.packed) + w.wall.memory_bytes() + bytes_of(&w.sigma_wall) + bytes_of(&w.correction) + bytes_of(&w.viscous_offset) + w.shifts.memory_bytes() + w.guards.memory_bytes() + w.reorder.memory_bytes();
         self.state.particles.memory_bytes()
             + self.rates.memory_bytes()
             + self.integrator.memory_bytes()
@@ -211,21 +213,26 @@ impl<const D: usize> World<D> {
             passes::correction::inverse_moments(&kernel, nl, &pt.completeness, &mut w.correction);
         }
         let correction: &[Matrix<D>] = if scheme.pressure_gradient.corrected { &w.correction } else { &[] };
+        let defilter = scheme.laminar.filter(|l| l.beta > 0.0);
+        if let Some(l) = &defilter {
+            passes::viscous_defilter::offsets(l, &kernel, nl, &mut w.viscous_offset);
+        }
+        let viscous_offset: &[crate::particles::Vector<D>] = if defilter.is_some() { &w.viscous_offset } else { &[] };
         let momentum = Momentum { terms: scheme.momentum_terms(&self.wall.term), body: self.forcing.at(self.eval_time) };
         let rates = &mut self.rates;
         let t4;
         if scheme.viscosity.is_none() {
             // σ ≡ 0: pass B reads nothing pass A writes, one loop over the pairs for both
-            let nb = Neighbourhood { normal: &pt.normal, continuity: &[], correction };
+            let nb = Neighbourhood { normal: &pt.normal, continuity: &[], correction, viscous_offset };
             let pass = Fused(Continuity(scheme.continuity_terms()), momentum);
             dit::run(&pass, &kernel, &nb, nl, rates.continuity.par_iter_mut().zip(rates.momentum.par_iter_mut()));
             t4 = Instant::now();
         } else {
-            let nb = Neighbourhood { normal: &pt.normal, continuity: &[], correction };
+            let nb = Neighbourhood { normal: &pt.normal, continuity: &[], correction, viscous_offset };
             dit::run(&Continuity(scheme.continuity_terms()), &kernel, &nb, nl, rates.continuity.par_iter_mut());
             boundary::stress::continue_into_walls(pt, nl, per, table, h, &mut rates.continuity, &mut w.sigma_wall);
             t4 = Instant::now();
-            let nb = Neighbourhood { normal: &pt.normal, continuity: &rates.continuity, correction };
+            let nb = Neighbourhood { normal: &pt.normal, continuity: &rates.continuity, correction, viscous_offset };
             dit::run(&momentum, &kernel, &nb, nl, rates.momentum.par_iter_mut());
         }
         let t5 = Instant::now();
