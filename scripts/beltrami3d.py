@@ -20,6 +20,7 @@ The observed order between two resolutions is log(e_coarse/e_fine)/log(N_fine/N_
 import argparse
 import json
 import math
+import os
 import subprocess
 from pathlib import Path
 
@@ -38,6 +39,8 @@ METHODS = {
     # a decay-rate floor)
     "delta-plus-norm": ["viscosity.defilter=false"],
     "delta-plus-raw": ["viscosity.normalise=false", "viscosity.defilter=false"],
+    # the same with δ-SPH in Antuono et al.'s form (the renormalised density gradients)
+    "delta-plus-antuono": ["pressure.delta_gradients=true"],
     # the same with the quintic spline (the 2D Taylor–Green case's kernel) at N_n = 57
     "delta-plus-quintic": ["sph.kernel=quintic-spline", "sph.neighbours=57"],
     # SPH-i n = 1 (the FIT, motion with ũ, lattice correction) with the shipped method's parts
@@ -52,7 +55,7 @@ METHODS = {
 
 
 def run(method, n, out, end):
-    args = [str(ROOT / "target/release/sphi"), str(CASE), "--quiet", "--overwrite", "--out", str(out)]
+    args = [os.environ.get("SPHI", str(ROOT / "target/release/sphi")), str(CASE), "--quiet", "--overwrite", "--out", str(out)]
     sets = METHODS[method] + [f"particles.spacing={1.0 / n!r}", f"time.end={end}"]
     for s in sets:
         args += ["--set", s]

@@ -72,6 +72,11 @@ RUNS = {
     # Morris's term normalised by its moment (the 3D Beltrami case's; 2D here)
     "taylor_green_normalised": ("taylor_green", ["time.end=0.05", "particles.spacing=0.025", "viscosity.defilter=false",
                                                  "viscosity.normalise=true"]),
+    # δ-SPH in Antuono et al.'s form with the de-filtered, normalised Morris term (the two
+    # fields of the pass before the DIT in one loop), and at a free surface and walls
+    "taylor_green_antuono": ("taylor_green", ["time.end=0.05", "particles.spacing=0.025", "pressure.delta_gradients=true",
+                                              "viscosity.normalise=true"]),
+    "dambreak_antuono": ("dambreak", ["time.end=0.025", "pressure.delta_gradients=true"]),
     # the gradient correction at a free surface (left out below the full-support completeness)
     "dambreak_sphi1_gc": ("dambreak", ["time.end=0.025"] + SPHI_I + ["sph.order=1", "sph.divergence=defiltered",
                                                                       "sph.gradient_correction=true"]),

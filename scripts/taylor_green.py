@@ -48,6 +48,12 @@ METHODS = {
     "delta-plus-lattice": ["particles.jitter=0"],
     # the same at c = 20 U (Ma 0.05): the compressibility error a quarter
     "delta-plus-c20": ["physics.c=20"],
+    # δ-SPH in Antuono et al.'s form (ψ_ij with the renormalised density gradients): no
+    # first-order diffusion of the smooth density field; at c = 10 U and 20 U
+    "delta-plus-antuono": ["pressure.delta_gradients=true"],
+    "delta-plus-c20-antuono": ["physics.c=20", "pressure.delta_gradients=true"],
+    # without δ-SPH
+    "delta-plus-nodelta": ["pressure.delta=0.0"],
     # the same with Morris's raw term (the shipped method until 2026-12-24: its smoothing
     # error βk² is left; docs/THEORY.md, "De-filtering Morris's term"); the raw term at the
     # de-filtered term's viscous Δt limit (0.125/1.93); de-filtered and normalised
@@ -74,7 +80,7 @@ METHODS = {
 
 
 def run(method, n, out, end):
-    args = [str(ROOT / "target/release/sphi"), str(CASE), "--quiet", "--overwrite", "--out", str(out)]
+    args = [os.environ.get("SPHI", str(ROOT / "target/release/sphi")), str(CASE), "--quiet", "--overwrite", "--out", str(out)]
     sets = METHODS[method] + [f"particles.spacing={1.0 / n!r}", f"time.end={end}"]
     for s in sets:
         args += ["--set", s]

@@ -31,6 +31,9 @@ pub struct Pressure {
     /// δ of the Molteni–Colagrossi density diffusion (δ-SPH: 0.1; 0 = off)
     #[serde(default)]
     pub delta: f64,
+    /// δ-SPH in Antuono et al.'s (2010) form: ψ_ij with the renormalised density gradients
+    #[serde(default)]
+    pub delta_gradients: bool,
     /// diffusion acts on the departure from the hydrostatic state (Fourtakas et al. 2019)
     #[serde(default = "yes")]
     pub hydrostatic_diffusion: bool,
@@ -38,7 +41,7 @@ pub struct Pressure {
 
 impl Default for Pressure {
     fn default() -> Self {
-        Pressure { model: d_pmodel(), diffusion: true, clamp_tension: false, delta: 0.0, hydrostatic_diffusion: true }
+        Pressure { model: d_pmodel(), diffusion: true, clamp_tension: false, delta: 0.0, delta_gradients: false, hydrostatic_diffusion: true }
     }
 }
 
@@ -52,6 +55,9 @@ impl Pressure {
         nonneg("pressure.delta", self.delta)?;
         if self.delta > 1.0 {
             return Err(invalid("pressure.delta", format!("must be in [0, 1], got {}", self.delta)));
+        }
+        if self.delta_gradients && self.delta == 0.0 {
+            return Err(invalid("pressure.delta_gradients", "needs pressure.delta > 0 (it is a form of the δ-SPH term)"));
         }
         Ok(())
     }

@@ -10,6 +10,7 @@ pub mod fit;
 pub mod rates;
 pub mod terms;
 pub mod viscous_defilter;
+pub mod density_gradient;
 
 use crate::filters::kernel_table::{pair_distance, KernelTable, KernelValues};
 use crate::neighbours::Periodicity;

@@ -39,11 +39,14 @@ pub struct Neighbourhood<'a, const D: usize> {
     /// β L(u)_i of [`crate::passes::viscous_defilter`] (empty unless Morris's term is
     /// de-filtered)
     pub viscous_offset: &'a [Vector<D>],
+    /// ⟨∇ρ⟩_i of [`crate::passes::density_gradient`] (empty unless δ-SPH takes Antuono et
+    /// al.'s form)
+    pub density_gradient: &'a [Vector<D>],
 }
 
 impl<const D: usize> Neighbourhood<'static, D> {
     /// Nothing besides the packed fields (a pass before the DIT).
-    pub const EMPTY: Self = Neighbourhood { normal: &[], continuity: &[], correction: &[], viscous_offset: &[] };
+    pub const EMPTY: Self = Neighbourhood { normal: &[], continuity: &[], correction: &[], viscous_offset: &[], density_gradient: &[] };
 }
 
 /// A term of pass A: dρ/dt (5.29), the right-hand side of κ_s dp/dt (5.30), ∇u and σ.

@@ -1,4 +1,5 @@
-//! δ-SPH: the Molteni–Colagrossi (2009) density diffusion added to dρ/dt.
+//! δ-SPH: the Molteni–Colagrossi (2009) density diffusion added to dρ/dt, or Antuono et
+//! al.'s (2010) with the renormalised density gradients.
 
 use crate::particles::Vector;
 use crate::passes::rates::ContinuityRate;
@@ -8,7 +9,10 @@ use crate::passes::Packed;
 /// δ h c Σ_j 2(ρ_j − ρ_i) (r_ji·∇_i w_ij)/r_ij² dΩ_j over the fluid neighbours, on the
 /// departure from the hydrostatic state with `hydrostatic` (Fourtakas et al. 2019:
 /// ρ^H_i − ρ^H_j = ρ0 g·r_ij / c², exactly zero on a column at rest, also where the support
-/// is truncated).
+/// is truncated). With `gradients` (`pressure.delta_gradients`) the pair's 2(ρ_j − ρ_i)
+/// becomes ψ_ij = 2(ρ_j − ρ_i) − (⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·(r_j − r_i) with the renormalised
+/// gradients of [`crate::passes::density_gradient`] (Antuono et al. 2010): zero for a
+/// quadratic ρ, so the term no longer diffuses a smooth field at first order in h.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DensityDiffusion<const D: usize> {
     /// δ (δ-SPH uses 0.1)
@@ -23,6 +27,17 @@ pub struct DensityDiffusion<const D: usize> {
     pub hydro: f64,
     /// gravity g (m/s²), for the hydrostatic density difference
     pub gravity: Vector<D>,
+    /// ψ_ij with the particles' renormalised density gradients (Antuono et al. 2010)
+    pub gradients: bool,
+}
+
+impl<const D: usize> DensityDiffusion<D> {
+    /// ρ_j − ρ_i of the departure from the hydrostatic state (ρ^H_i − ρ^H_j = ρ0 g·r_ij/c²
+    /// when the term takes it), r_ij = `dx`.
+    #[inline(always)]
+    pub fn departure(&self, rho_i: f64, rho_j: f64, dx: &Vector<D>) -> f64 {
+        rho_j - rho_i + self.hydro * self.gravity.dot(dx) * self.inv_c2
+    }
 }
 
 impl<const D: usize> ContinuityTerm<D> for DensityDiffusion<D> {
@@ -37,8 +52,13 @@ impl<const D: usize> ContinuityTerm<D> for DensityDiffusion<D> {
             return;
         }
         // r_ji·∇_i w_ij / r² = −(dw/dr)/r
-        let drho_h = self.hydro * self.gravity.dot(&v.q.dx) * self.inv_c2;
-        *s += 2.0 * (v.sj.rho - v.si.rho + drho_h) * -v.q.dw_r * v.q.vol;
+        let mut psi = 2.0 * self.departure(v.si.rho, v.sj.rho, &v.q.dx);
+        if self.gradients {
+            // − (⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·(r_j − r_i), r_j − r_i = −r_ij
+            let g = v.nb.density_gradient;
+            psi += (g[v.i] + g[v.j]).dot(&v.q.dx);
+        }
+        *s += psi * -v.q.dw_r * v.q.vol;
     }
     #[inline(always)]
     fn finish(&self, s: f64, _si: &Packed<D>, r: &mut ContinuityRate<D>) {

@@ -102,7 +102,7 @@ impl<const D: usize> Scheme<D> {
             closure,
             fit: s.fit,
             divergence: VelocityDivergence { neighbour: s.divergence, correction: s.gradient_correction },
-            density_diffusion: (pr.delta > 0.0).then_some(DensityDiffusion { delta: pr.delta, h, c, inv_c2: 1.0 / (c * c), hydro, gravity }),
+            density_diffusion: (pr.delta > 0.0).then_some(DensityDiffusion { delta: pr.delta, h, c, inv_c2: 1.0 / (c * c), hydro, gravity, gradients: pr.delta_gradients }),
             pressure_diffusion: (pr.model == PressureModel::Equation && pr.diffusion && ph.alpha > 0.0)
                 .then_some(PressureDiffusion { alpha: ph.alpha, heat_ratio: ph.heat_capacity_ratio, closure, hydro, gravity }),
             pressure_gradient: PressureGradient { clamp_tension: pr.clamp_tension, corrected: s.pressure_gradient_correction },

@@ -18,6 +18,8 @@ use crate::particles::{bytes_of, reorder::Reorder, Kind, Particles};
 use crate::passes::dit::{self, Continuity, Fused, Momentum};
 use crate::passes::rates::{Matrix, Rates};
 use crate::passes::terms::Neighbourhood;
+use crate::passes::density_gradient::DensityGradient;
+use crate::passes::viscous_defilter::ViscousOffset;
 use crate::passes::{self, Packed, PairKernel};
 use crate::scheme::{shifting::ShiftWork, Forcing, Scheme};
 use crate::time::guards::GuardWork;
@@ -53,6 +55,8 @@ struct Workspaces<const D: usize> {
     correction: Vec<Matrix<D>>,
     /// β L(u)_i of the de-filtered Morris term (`viscosity.defilter`)
     viscous_offset: Vec<crate::particles::Vector<D>>,
+    /// ⟨∇ρ⟩_i of δ-SPH in Antuono et al.'s form (`pressure.delta_gradients`)
+    density_gradient: Vec<crate::particles::Vector<D>>,
     shifts: ShiftWork<D>,
     guards: GuardWork<D>,
     reorder: Reorder<D>,
@@ -159,7 +163,7 @@ impl<const D: usize> World<D> {
     /// (they do not grow with the particles).
     pub fn memory_bytes(&self) -> usize {
         let w = &self.work;
-        let work = bytes_of(&w.vol) + bytes_of(&w.packed) + w.wall.memory_bytes() + bytes_of(&w.sigma_wall) + bytes_of(&w.correction) + bytes_of(&w.viscous_offset) + w.shifts.memory_bytes() + w.guards.memory_bytes() + w.reorder.memory_bytes();
+        let work = bytes_of(&w.vol) + bytes_of(&w.packed) + w.wall.memory_bytes() + bytes_of(&w.sigma_wall) + bytes_of(&w.correction) + bytes_of(&w.viscous_offset) + bytes_of(&w.density_gradient) + w.shifts.memory_bytes() + w.guards.memory_bytes() + w.reorder.memory_bytes();
         self.state.particles.memory_bytes()
             + self.rates.memory_bytes()
             + self.integrator.memory_bytes()
@@ -213,26 +217,39 @@ impl<const D: usize> World<D> {
             passes::correction::inverse_moments(&kernel, nl, &pt.completeness, &mut w.correction);
         }
         let correction: &[Matrix<D>] = if scheme.pressure_gradient.corrected { &w.correction } else { &[] };
-        let defilter = scheme.laminar.filter(|l| l.beta > 0.0);
-        if let Some(l) = &defilter {
-            passes::viscous_defilter::offsets(l, &kernel, nl, &mut w.viscous_offset);
+        // the fields the DIT reads of the neighbours: one loop before it for all that are asked
+        let defilter = scheme.laminar.as_ref().filter(|l| l.beta > 0.0).map(|l| ViscousOffset::new(l, &kernel));
+        let antuono = scheme.density_diffusion.as_ref().filter(|d| d.gradients).map(|d| DensityGradient::new(d, &kernel));
+        let (offsets, gradients) = (defilter.is_some(), antuono.is_some());
+        let empty = &Neighbourhood::EMPTY;
+        for (asked, v) in [(offsets, &mut w.viscous_offset), (gradients, &mut w.density_gradient)] {
+            if asked {
+                v.resize(n, crate::particles::Vector::<D>::zeros());
+            }
         }
-        let viscous_offset: &[crate::particles::Vector<D>] = if defilter.is_some() { &w.viscous_offset } else { &[] };
+        match (defilter, antuono) {
+            (Some(a), Some(b)) => dit::run(&Fused(a, b), &kernel, empty, nl, w.viscous_offset.par_iter_mut().zip(w.density_gradient.par_iter_mut())),
+            (Some(a), None) => dit::run(&a, &kernel, empty, nl, w.viscous_offset.par_iter_mut()),
+            (None, Some(b)) => dit::run(&b, &kernel, empty, nl, w.density_gradient.par_iter_mut()),
+            (None, None) => {}
+        }
+        let viscous_offset: &[crate::particles::Vector<D>] = if offsets { &w.viscous_offset } else { &[] };
+        let density_gradient: &[crate::particles::Vector<D>] = if gradients { &w.density_gradient } else { &[] };
         let momentum = Momentum { terms: scheme.momentum_terms(&self.wall.term), body: self.forcing.at(self.eval_time) };
         let rates = &mut self.rates;
         let t4;
         if scheme.viscosity.is_none() {
             // σ ≡ 0: pass B reads nothing pass A writes, one loop over the pairs for both
-            let nb = Neighbourhood { normal: &pt.normal, continuity: &[], correction, viscous_offset };
+            let nb = Neighbourhood { normal: &pt.normal, continuity: &[], correction, viscous_offset, density_gradient };
             let pass = Fused(Continuity(scheme.continuity_terms()), momentum);
             dit::run(&pass, &kernel, &nb, nl, rates.continuity.par_iter_mut().zip(rates.momentum.par_iter_mut()));
             t4 = Instant::now();
         } else {
-            let nb = Neighbourhood { normal: &pt.normal, continuity: &[], correction, viscous_offset };
+            let nb = Neighbourhood { normal: &pt.normal, continuity: &[], correction, viscous_offset, density_gradient };
             dit::run(&Continuity(scheme.continuity_terms()), &kernel, &nb, nl, rates.continuity.par_iter_mut());
             boundary::stress::continue_into_walls(pt, nl, per, table, h, &mut rates.continuity, &mut w.sigma_wall);
             t4 = Instant::now();
-            let nb = Neighbourhood { normal: &pt.normal, continuity: &rates.continuity, correction, viscous_offset };
+            let nb = Neighbourhood { normal: &pt.normal, continuity: &rates.continuity, correction, viscous_offset, density_gradient };
             dit::run(&momentum, &kernel, &nb, nl, rates.momentum.par_iter_mut());
         }
         let t5 = Instant::now();
