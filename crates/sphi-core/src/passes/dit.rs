@@ -7,7 +7,10 @@
 
 use super::rates::{ContinuityRate, MomentumRate};
 use super::terms::{Channels, ContinuityTerms, MomentumTerms, Neighbourhood, PairView};
-use super::{Packed, PairKernel};
+use super::{Packed, Pair, PairKernel};
+
+/// Neighbours whose pair kernels are evaluated together ([`run`]).
+const CHUNK: usize = 16;
 use crate::neighbours::NeighbourList;
 use crate::particles::{Kind, Vector};
 use rayon::prelude::*;
@@ -168,14 +171,22 @@ pub fn run<'o, const D: usize, P: Pass<D>>(
             return P::zero(out);
         }
         let mut s = pass.start(si);
-        for &j in nl.of(i) {
-            let j = j as usize;
-            let q = kernel.pair(i, j);
-            let v = PairView { i, j, si, sj: &side[j], q: &q, nb };
-            if side[j].dry {
-                pass.dry_pair(&mut s, &v);
-            } else {
-                pass.pair(&mut s, &v);
+        // the pairs' kernel values a chunk at a time, then the terms over them: the square
+        // roots, divisions and table reads of one chunk overlap instead of each standing in
+        // the chain of the running sums (the same operations in the same order: the same bits)
+        let mut pairs = [Pair::<D>::ZERO; CHUNK];
+        for chunk in nl.of(i).chunks(CHUNK) {
+            for (q, &j) in pairs.iter_mut().zip(chunk) {
+                *q = kernel.pair(i, j as usize);
+            }
+            for (q, &j) in pairs.iter().zip(chunk) {
+                let j = j as usize;
+                let v = PairView { i, j, si, sj: &side[j], q, nb };
+                if side[j].dry {
+                    pass.dry_pair(&mut s, &v);
+                } else {
+                    pass.pair(&mut s, &v);
+                }
             }
         }
         pass.finish(s, si, out);

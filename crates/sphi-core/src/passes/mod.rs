@@ -131,6 +131,20 @@ pub struct PairKernel<'a, const D: usize> {
     phi_is_w: bool,
 }
 
+impl<const D: usize> Pair<D> {
+    /// All zero (a buffer's initial value).
+    pub const ZERO: Self = Pair {
+        dx: Vector::<D>::from_array_storage(nalgebra::ArrayStorage([[0.0; D]; 1])),
+        r: 0.0,
+        kv: KernelValues { w: 0.0, dw: 0.0, phi: 0.0, dphi: 0.0 },
+        gphi: Vector::<D>::from_array_storage(nalgebra::ArrayStorage([[0.0; D]; 1])),
+        gw: Vector::<D>::from_array_storage(nalgebra::ArrayStorage([[0.0; D]; 1])),
+        dw_r: 0.0,
+        dphi_r: 0.0,
+        vol: 0.0,
+    };
+}
+
 impl<'a, const D: usize> PairKernel<'a, D> {
     /// The kernel over these packed fields, periodic images, table and h, with the surface fallback's pair rule.
     pub fn new(side: &'a [Packed<D>], per: &'a Periodicity<D>, table: &'a KernelTable, h: f64, blend: FallbackPair) -> Self {
