@@ -8,31 +8,28 @@
 //! gradients, so they are a pass of their own before the DIT ([`super::dit::run`], fused
 //! with the other neighbour fields the DIT reads).
 
-use super::correction::INTERIOR;
 use super::dit::Pass;
 use super::rates::Matrix;
 use super::terms::PairView;
-use super::{Packed, PairKernel, FULL_SUPPORT};
+use super::{Packed, PairKernel, SupportRamp};
 use crate::particles::Vector;
 use crate::scheme::DensityDiffusion;
 
 /// ⟨∇ρ⟩_i of every fluid particle over its fluid neighbours (those the diffusion term sums
-/// over), of the departure from the hydrostatic state when the term takes it, times a ramp
-/// of the fluid completeness c = Σ_j w_ij dΩ_j from 0 at [`FULL_SUPPORT`] to 1 at
-/// [`INTERIOR`]: where a free surface or a wall cuts the support the term falls back to
-/// Molteni and Colagrossi's (M_i is near singular at a surface's last row, and there the
-/// missing neighbours stand for nothing a gradient could continue). Zero for boundary
-/// particles.
+/// over), of the departure from the hydrostatic state when the term takes it, times the
+/// [`SupportRamp`] of the fluid completeness: where a free surface or a wall cuts the
+/// support the term falls back to Molteni and Colagrossi's (M_i is near singular at a
+/// surface's last row, and there the missing neighbours stand for nothing a gradient could
+/// continue). Zero for boundary particles.
 pub struct DensityGradient<'a, const D: usize> {
     diffusion: &'a DensityDiffusion<D>,
-    inv_hd: f64,
-    w0: f64,
+    support: SupportRamp,
 }
 
 impl<'a, const D: usize> DensityGradient<'a, D> {
     /// The pass of `diffusion` with `kernel`'s smoothing length.
     pub fn new(diffusion: &'a DensityDiffusion<D>, kernel: &PairKernel<D>) -> Self {
-        DensityGradient { diffusion, inv_hd: 1.0 / kernel.h().powi(D as i32), w0: kernel.w0() }
+        DensityGradient { diffusion, support: SupportRamp::new(kernel) }
     }
 }
 
@@ -42,7 +39,7 @@ impl<const D: usize> Pass<D> for DensityGradient<'_, D> {
     type Out<'o> = &'o mut Vector<D>;
     #[inline(always)]
     fn start(&self, si: &Packed<D>) -> Self::Sums {
-        (Vector::<D>::zeros(), Matrix::<D>::zeros(), si.vol * self.w0)
+        (Vector::<D>::zeros(), Matrix::<D>::zeros(), self.support.start(si.vol))
     }
     #[inline(always)]
     fn pair(&self, s: &mut Self::Sums, v: &PairView<D>) {
@@ -52,14 +49,14 @@ impl<const D: usize> Pass<D> for DensityGradient<'_, D> {
         let q = v.q;
         s.0 += q.gw * (self.diffusion.departure(v.si.rho, v.sj.rho, &q.dx) * q.vol);
         s.1 -= q.gw * (q.dx * q.vol).transpose();
-        s.2 += q.kv.w * self.inv_hd * q.vol;
+        s.2 += self.support.pair(q);
     }
     #[inline(always)]
     fn dry_pair(&self, _s: &mut Self::Sums, _v: &PairView<D>) {}
     #[inline(always)]
     fn finish(&self, s: Self::Sums, _si: &Packed<D>, out: &mut Vector<D>) {
         let (sum, moment, completeness) = s;
-        let ramp = ((completeness - FULL_SUPPORT) / (INTERIOR - FULL_SUPPORT)).clamp(0.0, 1.0);
+        let ramp = SupportRamp::ramp(completeness);
         *out = match moment.try_inverse() {
             Some(m_inv) if ramp > 0.0 => m_inv * sum * ramp,
             _ => Vector::<D>::zeros(),

@@ -57,6 +57,39 @@ pub struct Packed<const D: usize> {
 /// The completeness from which a particle's support counts as full (not at a free surface).
 pub const FULL_SUPPORT: f64 = 0.8;
 
+/// A pass's completeness c = Σ_j w_ij dΩ_j (the particle's own term included) and the ramp
+/// of it from 0 at [`FULL_SUPPORT`] to 1 at [`correction::INTERIOR`]: the weight of a
+/// correction that holds only on a full support (the de-filtered viscous term's offset, δ-SPH's
+/// gradients). A ramp, not a switch: a particle of a jittered arrangement whose c crossed a
+/// threshold would make the right-hand side jump, and the integrators first order.
+#[derive(Clone, Copy, Debug)]
+pub struct SupportRamp {
+    inv_hd: f64,
+    w0: f64,
+}
+
+impl SupportRamp {
+    /// The completeness of `kernel`'s smoothing length.
+    pub fn new<const D: usize>(kernel: &PairKernel<D>) -> Self {
+        SupportRamp { inv_hd: 1.0 / kernel.h().powi(D as i32), w0: kernel.w0() }
+    }
+    /// c before the first pair: the particle's own w(0) dΩ_i.
+    #[inline(always)]
+    pub fn start(&self, vol: f64) -> f64 {
+        vol * self.w0
+    }
+    /// The pair's w_ij dΩ_j.
+    #[inline(always)]
+    pub fn pair<const D: usize>(&self, q: &Pair<D>) -> f64 {
+        q.kv.w * self.inv_hd * q.vol
+    }
+    /// The ramp of c.
+    #[inline(always)]
+    pub fn ramp(c: f64) -> f64 {
+        ((c - FULL_SUPPORT) / (correction::INTERIOR - FULL_SUPPORT)).clamp(0.0, 1.0)
+    }
+}
+
 impl<const D: usize> Default for Packed<D> {
     fn default() -> Self {
         let z = Vector::<D>::zeros();

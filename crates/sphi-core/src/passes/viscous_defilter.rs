@@ -6,31 +6,27 @@
 //! neighbours' offsets, so they are a pass of their own before the DIT ([`super::dit::run`],
 //! fused with the other neighbour fields the DIT reads).
 
-use super::correction::INTERIOR;
 use super::dit::Pass;
 use super::terms::PairView;
-use super::{Packed, PairKernel, FULL_SUPPORT};
+use super::{Packed, PairKernel, SupportRamp};
 use crate::particles::Vector;
 use crate::scheme::LaminarViscosity;
 
-/// β L(u)_i of every fluid particle, times a ramp of its completeness c = Σ_j w_ij dΩ_j from
-/// 0 at [`FULL_SUPPORT`] to 1 at [`INTERIOR`]: zero where a free surface cuts the support
-/// (L(u) is O(|∇u|/h) off there and its offset would be an error of the first order) and
-/// for boundary particles. A ramp, not a switch: a particle of a jittered arrangement whose c
-/// crossed a threshold would make the right-hand side jump, and the integrators first order
-/// (the Taylor–Green vortex's Δt-convergence test saw 0.85 and 1.16 with a switch at 0.97).
+/// β L(u)_i of every fluid particle, times the [`SupportRamp`] of its completeness: zero
+/// where a free surface cuts the support (L(u) is O(|∇u|/h) off there and its offset would
+/// be an error of the first order) and for boundary particles. (With a switch at 0.97 instead
+/// of the ramp the Taylor–Green vortex's Δt-convergence test saw orders 0.85 and 1.16.)
 /// The sums run over the non-dry pairs with the pair terms of Morris's term itself (its
 /// moment too, when it is normalised).
 pub struct ViscousOffset<'a> {
     visc: &'a LaminarViscosity,
-    inv_hd: f64,
-    w0: f64,
+    support: SupportRamp,
 }
 
 impl<'a> ViscousOffset<'a> {
     /// The pass of `visc` with `kernel`'s smoothing length.
     pub fn new<const D: usize>(visc: &'a LaminarViscosity, kernel: &PairKernel<D>) -> Self {
-        ViscousOffset { visc, inv_hd: 1.0 / kernel.h().powi(D as i32), w0: kernel.w0() }
+        ViscousOffset { visc, support: SupportRamp::new(kernel) }
     }
 }
 
@@ -40,7 +36,7 @@ impl<const D: usize> Pass<D> for ViscousOffset<'_> {
     type Out<'o> = &'o mut Vector<D>;
     #[inline(always)]
     fn start(&self, si: &Packed<D>) -> Self::Sums {
-        (Vector::<D>::zeros(), 0.0, si.vol * self.w0)
+        (Vector::<D>::zeros(), 0.0, self.support.start(si.vol))
     }
     #[inline(always)]
     fn pair(&self, s: &mut Self::Sums, v: &PairView<D>) {
@@ -48,14 +44,14 @@ impl<const D: usize> Pass<D> for ViscousOffset<'_> {
         if self.visc.normalised {
             s.1 -= v.q.r * v.q.r * v.q.dw_r * v.q.vol;
         }
-        s.2 += v.q.kv.w * self.inv_hd * v.q.vol;
+        s.2 += self.support.pair(v.q);
     }
     #[inline(always)]
     fn dry_pair(&self, _s: &mut Self::Sums, _v: &PairView<D>) {}
     #[inline(always)]
     fn finish(&self, s: Self::Sums, _si: &Packed<D>, out: &mut Vector<D>) {
         let (mut lap, moment, completeness) = s;
-        let ramp = ((completeness - FULL_SUPPORT) / (INTERIOR - FULL_SUPPORT)).clamp(0.0, 1.0);
+        let ramp = SupportRamp::ramp(completeness);
         if self.visc.normalised && moment > 0.1 * D as f64 {
             lap *= D as f64 / moment;
         }
