@@ -14,7 +14,9 @@ The methods, each a change of the case's own keys (its walls, probes, c, time st
   Taylor–Green: its own shifting at the largest |u|, A = 6);
 * `n1-shift`, `n2-shift`: SPH-i, the FIT with de-filtering order 1 or 2 and the same
   shifting, with what n ≥ 1 needs to be consistent and stable at these neighbour counts
-  (quintic spline, lattice correction, motion with ũ, surface fallback; `SPHI` below).
+  (quintic spline, lattice correction, motion with ũ, surface fallback; `SPHI` below);
+* `sph-i`: the one SPH-i configuration (issue 27 item 5), `--set sph.scheme=sph-i` and nothing
+  case-specific: the named scheme's keys replace the case's (crates/sphi-core/src/case/schemes.rs).
 The errors, each against an independent reference:
 * Taylor–Green: decay rate of max|u| against −2νk², L1 speed error at t = L/U (PySPH's
   measures, scripts/taylor_green.py);
@@ -72,6 +74,7 @@ def methods(shift, base_off):
         "n0-shift": ["sph.order=0"] + shift,
         "n1-shift": SPHI + ["sph.order=1"] + shift,
         "n2-shift": SPHI + ["sph.order=2"] + shift,
+        "sph-i": ["sph.scheme=sph-i"],
     }
 
 

@@ -61,3 +61,20 @@ fn an_unknown_scheme_is_an_error_naming_the_key_and_line() {
     let c = Case::from_toml_str(TANK, &[]).unwrap();
     assert_eq!(Case::from_toml_str(&c.to_toml(), &[]).unwrap(), c);
 }
+
+#[test]
+fn a_scheme_named_by_an_override_replaces_the_case_keys() {
+    // the case file names δ-SPH and sets its own kernel; `--set sph.scheme=sph-i` runs the
+    // same case with the one SPH-i configuration: the bundle replaces the file's keys
+    let text = TANK.replace("scheme = \"delta-sph\"", "scheme = \"delta-sph\"\nkernel = \"wendland-c2\"\nshifting = 6.0");
+    let c = Case::from_toml_str(&text, &["sph.scheme=sph-i".into(), "sph.shifting=1.5".into()]).unwrap();
+    assert_eq!(c.sph.scheme.as_deref(), Some("sph-i"));
+    assert_eq!((c.sph.order, c.sph.kernel.as_str()), (1, "quintic-spline"), "the bundle over the file's kernel");
+    assert_eq!(c.sph.shifting, 1.5, "another override still wins over the bundle");
+    assert!(c.sph.fit && c.sph.lattice_correction && !c.sph.gradient_correction);
+    // what the bundle does not name stays the case file's
+    assert_eq!(c.physics.c, Some(17.0));
+    // in the file, the same name leaves the file's keys alone
+    let f = Case::from_toml_str(&text.replace("delta-sph", "sph-i"), &[]).unwrap();
+    assert_eq!((f.sph.order, f.sph.kernel.as_str(), f.sph.shifting), (1, "wendland-c2", 6.0));
+}

@@ -150,8 +150,10 @@ impl Case {
         for o in overrides {
             apply_override(&mut value, o)?;
         }
-        // a named scheme's keys, where the case does not set them itself
-        schemes::apply(&mut value).map_err(|e| locate(text, e))?;
+        // a named scheme's keys, where the case does not set them itself (or, named by an
+        // override, wherever no other override sets them)
+        let set: Vec<&str> = overrides.iter().filter_map(|o| o.split_once('=')).map(|(k, _)| k.trim()).collect();
+        schemes::apply(&mut value, &set).map_err(|e| locate(text, e))?;
         let case: Case = toml::Value::Table(value).try_into().map_err(|e: toml::de::Error| {
             // the tree has no positions; the text alone, deserialized with spans, tells
             // the line (unless an override caused the error)
