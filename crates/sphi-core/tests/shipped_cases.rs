@@ -1,5 +1,6 @@
 //! The documented example (docs/CASES.md) and every shipped case parse and validate, so the
-//! documentation cannot drift from the case format.
+//! documentation cannot drift from the case format; every shipped case also with
+//! `--set sph.scheme=sph-i`.
 
 use sphi_core::case::Case;
 
@@ -22,12 +23,19 @@ fn every_shipped_case_builds() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "toml") {
             let text = std::fs::read_to_string(&p).unwrap();
-            let case = Case::from_toml_str(&text, &[]).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-            let built = match case.dim {
-                3 => sphi_core::setup::build::<3>(&case).map(|w| w.particles().len()),
-                _ => sphi_core::setup::build::<2>(&case).map(|w| w.particles().len()),
-            };
-            built.unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            // as shipped, and with the one SPH-i configuration, which must be valid for every
+            // case without a case-specific key (issue 27 item 5)
+            for set in [vec![], vec!["sph.scheme=sph-i".to_string()]] {
+                let case = Case::from_toml_str(&text, &set).unwrap_or_else(|e| panic!("{} {set:?}: {e}", p.display()));
+                let built = match case.dim {
+                    3 => sphi_core::setup::build::<3>(&case).map(|w| w.particles().len()),
+                    _ => sphi_core::setup::build::<2>(&case).map(|w| w.particles().len()),
+                };
+                built.unwrap_or_else(|e| panic!("{} {set:?}: {e}", p.display()));
+                if !set.is_empty() {
+                    assert_eq!((case.sph.order, case.sph.kernel.as_str()), (1, "quintic-spline"), "{}", p.display());
+                }
+            }
             n += 1;
         }
     }
