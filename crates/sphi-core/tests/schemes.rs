@@ -78,3 +78,38 @@ fn a_scheme_named_by_an_override_replaces_the_case_keys() {
     let f = Case::from_toml_str(&text.replace("delta-sph", "sph-i"), &[]).unwrap();
     assert_eq!((f.sph.order, f.sph.kernel.as_str(), f.sph.shifting), (1, "wendland-c2", 6.0));
 }
+
+/// docs/CASES.md's table of named schemes lists, for each scheme, every key its bundle sets;
+/// the table and `schemes::SCHEMES` must agree (a row per scheme, the same keys and values).
+#[test]
+fn the_scheme_table_of_the_docs_lists_every_key_of_every_bundle() {
+    use sphi_core::case::schemes::SCHEMES;
+    use std::collections::BTreeMap;
+    let doc = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/CASES.md")).unwrap();
+    let table = doc.split("### Named schemes").nth(1).expect("CASES.md has the named-scheme table");
+    // a `key = value` in backticks, parsed as TOML so that the docs' and code's spellings of
+    // a value compare by value
+    let parse = |kv: &str| -> Option<(String, toml::Value)> {
+        let (k, v) = kv.split_once(" = ")?;
+        let (t, f) = k.split_once('.')?;
+        if !(t.chars().chain(f.chars()).all(|c| c.is_ascii_lowercase() || c == '_')) {
+            return None;
+        }
+        let v: toml::Table = toml::from_str(&format!("v = {v}")).ok()?;
+        Some((k.to_string(), v["v"].clone()))
+    };
+    let mut rows: BTreeMap<String, BTreeMap<String, toml::Value>> = BTreeMap::new();
+    for line in table.lines().skip_while(|l| !l.starts_with('|')).take_while(|l| l.starts_with('|')).skip(2) {
+        let cells: Vec<&str> = line.split('|').collect();
+        let name = cells[1].trim().trim_matches('`').to_string();
+        let keys = cells[2].split('`').skip(1).step_by(2).filter_map(parse).collect();
+        assert!(rows.insert(name.clone(), keys).is_none(), "CASES.md lists `{name}` twice");
+    }
+    for s in SCHEMES {
+        let code: BTreeMap<String, toml::Value> =
+            s.all_keys().map(|(k, v)| parse(&format!("{k} = {v}")).expect("a scheme key parses")).collect();
+        let doc = rows.remove(s.name).unwrap_or_else(|| panic!("CASES.md has no row for the scheme `{}`", s.name));
+        assert_eq!(doc, code, "CASES.md's row of `{}` against schemes.rs", s.name);
+    }
+    assert!(rows.is_empty(), "CASES.md lists schemes schemes.rs does not have: {:?}", rows.keys());
+}

@@ -86,6 +86,14 @@ pub const SCHEMES: &[NamedScheme] = &[
     },
 ];
 
+impl NamedScheme {
+    /// Every key the scheme sets: its own, then (for `sph-i-<n>`) the SPH-i base's.
+    pub fn all_keys(&self) -> impl Iterator<Item = &'static (&'static str, &'static str)> {
+        let base: &'static [(&str, &str)] = if self.name.starts_with("sph-i-") { SPH_I } else { &[] };
+        self.keys.iter().chain(base)
+    }
+}
+
 /// The named scheme `name`, if there is one.
 pub fn find(name: &str) -> Option<&'static NamedScheme> {
     SCHEMES.iter().find(|s| s.name == name)
@@ -99,9 +107,8 @@ pub(crate) fn apply(root: &mut toml::Table, set: &[&str]) -> Result<(), CaseErro
     let Some(name) = name.as_str() else { return Err(invalid("sph.scheme", "must be a string, the name of a scheme")) };
     let known = || SCHEMES.iter().map(|s| s.name).collect::<Vec<_>>().join(", ");
     let s = find(name).ok_or_else(|| invalid("sph.scheme", format!("unknown scheme `{name}` (known: {})", known())))?;
-    let base: &[(&str, &str)] = if s.name.starts_with("sph-i-") { SPH_I } else { &[] };
     let forced = set.contains(&"sph.scheme");
-    for (key, raw) in s.keys.iter().chain(base) {
+    for (key, raw) in s.all_keys() {
         set_key(root, key, raw, forced && !set.contains(key));
     }
     Ok(())
