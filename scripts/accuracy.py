@@ -16,7 +16,9 @@ The methods, each a change of the case's own keys (its walls, probes, c, time st
   shifting, with what n ≥ 1 needs to be consistent and stable at these neighbour counts
   (quintic spline, lattice correction, motion with ũ, surface fallback; `SPHI` below);
 * `sph-i`: the one SPH-i configuration (issue 27 item 5), `--set sph.scheme=sph-i` and nothing
-  case-specific: the named scheme's keys replace the case's (crates/sphi-core/src/case/schemes.rs).
+  case-specific: the named scheme's keys replace the case's (crates/sphi-core/src/case/schemes.rs);
+  `sph-i-wn`, `sph-i-gc-nb`, `sph-i-gc-097`, `sph-i-gc-fs`: it with the keys of the gradient
+  correction's screening (docs/VALIDATION.md).
 The errors, each against an independent reference:
 * Taylor–Green: decay rate of max|u| against −2νk², L1 speed error at t = L/U (PySPH's
   measures, scripts/taylor_green.py);
@@ -50,7 +52,7 @@ import dambreak_report  # noqa: E402
 import hydrostatic_report  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
-BINARY = ROOT / "target" / "release" / "sphi"
+BINARY = Path(os.environ.get("SPHI", str(ROOT / "target" / "release" / "sphi")))
 
 # δ+-SPH shifting for a free surface, with the volume relaxation (Tait cases)
 SHIFT = ["sph.shifting=2.0", "sph.shifting_free_surface=delta-plus", "sph.shifting_volume_relaxation=0.01"]
@@ -75,6 +77,12 @@ def methods(shift, base_off):
         "n1-shift": SPHI + ["sph.order=1"] + shift,
         "n2-shift": SPHI + ["sph.order=2"] + shift,
         "sph-i": ["sph.scheme=sph-i"],
+        # screening variants of the one configuration (docs/VALIDATION.md, "The gradient
+        # correction at n = 1, with walls and a free surface")
+        "sph-i-wn": ["sph.scheme=sph-i", "sph.wall_divergence=normal"],
+        "sph-i-gc-nb": ["sph.scheme=sph-i", "sph.gradient_correction=true", "sph.wall_divergence=normal", "sph.shifting_velocity=neighbours"],
+        "sph-i-gc-097": ["sph.scheme=sph-i", "sph.gradient_correction=true", "sph.gradient_correction_support=0.97", "sph.wall_divergence=normal", "sph.shifting_velocity=neighbours"],
+        "sph-i-gc-fs": ["sph.scheme=sph-i", "sph.gradient_correction=true", "sph.gradient_correction_free_surface=true", "sph.wall_divergence=normal", "sph.shifting_velocity=neighbours"],
     }
 
 

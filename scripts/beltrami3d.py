@@ -49,6 +49,11 @@ METHODS = {
     # the same with the energy-conserving divergence (u_i − u_j: the partner of (5.20))
     "sphi-1-div": ["sph.kernel=quintic-spline", "sph.neighbours=57", "sph.fit=true", "sph.order=1",
                    "sph.lattice_correction=true", "sph.motion=smoothed", "sph.divergence=defiltered"],
+    # the one SPH-i configuration (`sph.scheme = "sph-i"`, issue 27 item 5) over the case's
+    # closure, viscous term and N_n; and at the N_n of the other quintic-spline rows
+    "sph-i": ["sph.scheme=sph-i"],
+    "sph-i-57": ["sph.scheme=sph-i", "sph.neighbours=57"],
+    "sph-i-gc-nb": ["sph.scheme=sph-i", "sph.gradient_correction=true", "sph.shifting_velocity=neighbours"],
     # standard WCSPH, no shifting, no density diffusion
     "wcsph": ["sph.shifting=0.0", "pressure.delta=0.0"],
 }

@@ -77,7 +77,8 @@ RUNS = {
     "taylor_green_antuono": ("taylor_green", ["time.end=0.05", "particles.spacing=0.025", "pressure.delta_gradients=true",
                                               "viscosity.normalise=true"]),
     "dambreak_antuono": ("dambreak", ["time.end=0.025", "pressure.delta_gradients=true"]),
-    # the gradient correction at a free surface (left out below the full-support completeness)
+    # the gradient correction at a free surface and walls (left out below the full-support
+    # completeness and where a wall particle is in the support)
     "dambreak_sphi1_gc": ("dambreak", ["time.end=0.025"] + SPHI_I + ["sph.order=1", "sph.divergence=defiltered",
                                                                       "sph.gradient_correction=true"]),
     "periodic_wave": ("periodic_wave", ["time.end=0.03"]),

@@ -117,7 +117,7 @@ fn shifted(model: ShiftingFreeSurface) -> (f64, f64, f64) {
     for v in w.state.particles.vel.iter_mut() {
         *v = Vector::<2>::new(1.0, 0.0);
     }
-    let s = Shifting { coefficient: 2.0, surface: 0.95, delta_plus: model == ShiftingFreeSurface::DeltaPlus, global_velocity: false, volume_relaxation: 0.0, h, dx: DX };
+    let s = Shifting { coefficient: 2.0, surface: 0.95, delta_plus: model == ShiftingFreeSurface::DeltaPlus, velocity: sphi_core::case::ShiftingVelocity::Local, volume_relaxation: 0.0, h, dx: DX };
     let mut work = ShiftWork::default();
     let dt = 0.1 * h; // U = 1 m/s: a tenth of h per step
     for _ in 0..300 {
@@ -157,7 +157,7 @@ fn volume_relaxation_brings_the_bulk_back_to_the_lattice_volumes() {
         *r *= 1.04;
     }
     let rho0: Vec<f64> = w.state.particles.rho.clone();
-    let s = Shifting { coefficient: 2.0, surface: 0.95, delta_plus: true, global_velocity: false, volume_relaxation: 0.01, h, dx: DX };
+    let s = Shifting { coefficient: 2.0, surface: 0.95, delta_plus: true, velocity: sphi_core::case::ShiftingVelocity::Local, volume_relaxation: 0.01, h, dx: DX };
     let mut work = ShiftWork::default();
     // u = 0: nothing moves, only the volumes relax
     for _ in 0..3000 {
@@ -196,4 +196,43 @@ fn the_lattice_completeness_is_one_but_for_aliasing() {
     println!("C_lattice at N_n 40: {c40:.5}");
     assert!((c40 - 1.0022).abs() < 2e-4, "{c40}");
     assert!((t.lattice_completeness::<2>(4.0) - 1.0).abs() < 1e-4);
+}
+
+/// `sph.shifting_velocity = "neighbours"`: the shift's U is the largest |u_j| over the
+/// particle's support. On a jittered layer at rest but for one particle's neighbours moving
+/// around it at 1 m/s (the particle itself at rest: a stagnation point), "local" leaves that
+/// particle where it is, "neighbours" shifts it by A h U Δt |∇C| with U = 1 m/s — the same
+/// shift as "max" there — and both leave every particle whose support is at rest unmoved.
+#[test]
+fn neighbours_velocity_scale_shifts_a_stagnation_point_and_leaves_rest_alone() {
+    use sphi_core::case::ShiftingVelocity;
+    let (mut w, h) = layer(21.0, 0.2);
+    let centre = (NY / 2) * NX + NX / 2;
+    let ring: Vec<usize> = w.neighbours.of(centre).iter().map(|&j| j as usize).collect();
+    for &j in &ring {
+        let d = w.periodic.displacement(&w.state.particles.pos[j], &w.state.particles.pos[centre]);
+        w.state.particles.vel[j] = Vector::<2>::new(-d[1], d[0]).normalize(); // 1 m/s around it
+    }
+    w.evaluate();
+    let rates = w.rates.continuity.clone();
+    let shift = |velocity: ShiftingVelocity| {
+        let s = Shifting { coefficient: 2.0, surface: 0.95, delta_plus: true, velocity, volume_relaxation: 0.0, h, dx: DX };
+        let mut p = w.state.particles.clone();
+        let mut work = ShiftWork::default();
+        s.shift(&mut p, &w.neighbours, &w.periodic, &w.table, &rates, &mut work, 0.1 * h);
+        (0..p.len()).map(|i| w.periodic.displacement(&p.pos[i], &w.state.particles.pos[i]).norm()).collect::<Vec<f64>>()
+    };
+    let (local, nb, max) = (shift(ShiftingVelocity::Local), shift(ShiftingVelocity::Neighbours), shift(ShiftingVelocity::Max));
+    assert_eq!(local[centre], 0.0, "local: the stagnation point is not shifted");
+    assert!(nb[centre] > 1e-3 * DX, "neighbours: the stagnation point is shifted ({:e} Δx)", nb[centre] / DX);
+    assert!((nb[centre] - max[centre]).abs() <= 1e-12 * DX, "U = 1 m/s as the largest |u|: {} against {}", nb[centre], max[centre]);
+    // a particle with nothing moving in its support
+    let moving: Vec<usize> = std::iter::once(centre).chain(ring.iter().copied()).collect();
+    let still = (0..w.state.particles.len()).filter(|&i| w.neighbours.of(i).iter().all(|&j| !moving.contains(&(j as usize))) && !moving.contains(&i));
+    let mut n = 0;
+    for i in still {
+        n += 1;
+        assert_eq!(nb[i], 0.0, "particle {i}: nothing moves in its support");
+    }
+    assert!(n > 100, "{n} particles at rest with a support at rest");
 }

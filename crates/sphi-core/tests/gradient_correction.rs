@@ -21,10 +21,15 @@ fn a() -> nalgebra::Matrix2<f64> {
 /// A 30 × 30 patch (no walls, not periodic) of order `n`, the quintic spline at N_n = 21,
 /// every particle displaced by up to ±0.2 Δx, carrying u = A r.
 fn disordered(n: usize, fit: bool, correction: bool) -> World<2> {
+    disordered_with(n, fit, correction, false)
+}
+
+fn disordered_with(n: usize, fit: bool, correction: bool, free_surface: bool) -> World<2> {
     let h = smoothing_length(21.0, DX);
     let mut case = quiet_case(DX, 10.0);
     case.sph.fit = fit;
     case.sph.gradient_correction = correction;
+    case.sph.gradient_correction_free_surface = free_surface;
     // u_j in (5.21): with ũ_j the FIT's smoothing of a linear u on a disordered set adds the
     // neighbours' first moments, which no correction of the gradient can remove
     case.sph.divergence = Divergence::Defiltered;
@@ -84,6 +89,31 @@ fn truncated_supports_are_left_uncorrected() {
         assert_eq!(raw.rates.continuity[i].div_u, corrected.rates.continuity[i].div_u, "particle {i} at the edge");
     }
     assert!(interior(&corrected).iter().any(|&i| raw.rates.continuity[i].div_u != corrected.rates.continuity[i].div_u));
+}
+
+/// `sph.gradient_correction_free_surface`: the particles at δ+-SPH's free surface (the
+/// patch's edge) or with one of them in their support are left uncorrected, bit for bit,
+/// the rest (the patch's middle) corrected, exact for the linear u.
+#[test]
+fn the_free_surface_and_its_support_are_left_uncorrected() {
+    let (raw, corrected) = (disordered(1, true, false), disordered_with(1, true, true, true));
+    let p = &corrected.state.particles;
+    let mut surface = Vec::new();
+    sphi_core::scheme::free_surface::detect(p, &corrected.neighbours, &corrected.periodic, &corrected.table, corrected.scheme.h, &mut surface);
+    let near = |i: usize| surface[i].surface || corrected.neighbours.of(i).iter().any(|&j| surface[j as usize].surface);
+    let (mut edge, mut middle) = (0, 0);
+    for i in 0..p.len() {
+        let (r, c) = (raw.rates.continuity[i].div_u, corrected.rates.continuity[i].div_u);
+        if near(i) {
+            edge += 1;
+            assert_eq!(r, c, "particle {i} near the surface");
+        } else {
+            middle += 1;
+            assert!((c - a().trace()).abs() < 1e-10 * a().norm(), "particle {i}: corrected D {c} against tr A");
+        }
+    }
+    // the surface and the three rows under it around the 30 × 30 patch; the middle corrected
+    assert!(edge > 3 * 4 * N && middle > 100, "{edge} near the surface, {middle} corrected");
 }
 
 /// `sph.pressure_gradient_correction`: G(p|φ) with each side of a pair corrected by its
@@ -152,4 +182,108 @@ fn corrected_pressure_gradient_needs_the_fit() {
     let e = sphi_core::case::Case::from_toml_str(&text, &set(&["sph.fit=false", "sph.pressure_gradient_correction=true"])).unwrap_err();
     assert!(e.to_string().contains("sph.pressure_gradient_correction") && e.to_string().contains("sph.fit"), "{e}");
     assert!(sphi_core::case::Case::from_toml_str(&text, &set(&["sph.pressure_gradient_correction=true"])).is_ok());
+}
+
+/// A layer periodic in x on a bed wall at rest (SPH-i n = 1, the FIT, the divergence
+/// corrected), its fluid jittered by ±0.15 Δx and moving at a uniform velocity `u`.
+fn on_a_bed(u: Vector<2>, wall_divergence: &str, correction: bool) -> World<2> {
+    let toml = r#"
+[domain]
+min = [0.0, -0.05]
+max = [0.3, 0.2]
+periodic = [true, false]
+[particles]
+spacing = 0.01
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.3, 0.12]
+[[wall]]
+points = [[0.0, 0.0], [0.3, 0.0]]
+[physics]
+c = 20.0
+gravity = [0.0, 0.0]
+[sph]
+order = 1
+fit = true
+kernel = "quintic-spline"
+neighbours = 21
+lattice_correction = true
+divergence = "defiltered"
+shifting = 0.0
+[pressure]
+model = "tait"
+[time]
+end = 0.01
+"#;
+    let set = [format!("sph.wall_divergence={wall_divergence}"), format!("sph.gradient_correction={correction}")];
+    let case = sphi_core::case::Case::from_toml_str(toml, &set).unwrap();
+    let mut w = sphi_core::setup::build::<2>(&case).unwrap();
+    let mut rng = SplitMix(5);
+    let p = &mut w.state.particles;
+    for i in 0..p.len() {
+        if p.kind[i].is_fluid() {
+            p.pos[i] += Vector::<2>::new(rng.next_f64(), rng.next_f64()) * (0.15 * DX);
+            p.vel[i] = u;
+        }
+    }
+    w.evaluate();
+    w
+}
+
+/// The fluid particles within a support radius of the bed whose support is full (the
+/// wall's particles fill it): the corrected ones that have the wall in their sums.
+fn near_the_bed(w: &World<2>) -> Vec<usize> {
+    let p = &w.state.particles;
+    (0..p.len()).filter(|&i| p.kind[i].is_fluid() && p.pos[i][1] < w.radius() && p.completeness[i] >= sphi_core::passes::FULL_SUPPORT).collect()
+}
+
+/// `sph.wall_divergence = "normal"`: a wall's part of the velocity jump in D(u|φ) is its
+/// component along the wall's normal (a free-slip ghost, docs/THEORY.md "Per-particle
+/// gradient correction"). Fluid sliding over the bed at a uniform 3 m/s then has D(u|φ) = 0
+/// next to it to rounding; with the full jump u_i − u_w (the default) its tangential 3 m/s
+/// shows in D on the disordered arrangement through ∇φ_1's sums. Fluid moving into the bed
+/// is compressed next to it (D < 0) either way. With `sph.gradient_correction` the particles
+/// with a wall in their support are left uncorrected (bit for bit), the others corrected.
+#[test]
+fn a_wall_in_the_divergence_sees_only_the_normal_jump() {
+    let slide = Vector::<2>::new(3.0, 0.0);
+    let worst = |w: &World<2>| near_the_bed(w).iter().map(|&i| w.rates.continuity[i].div_u.abs()).fold(0.0, f64::max);
+    let (normal, full) = (on_a_bed(slide, "normal", false), on_a_bed(slide, "full", false));
+    assert!(near_the_bed(&normal).len() > 60, "{} particles next to the bed", near_the_bed(&normal).len());
+    let (n, f) = (worst(&normal), worst(&full));
+    eprintln!("sliding at 3 m/s, max |D| next to the bed: normal {n:.2e}, full {f:.2e} 1/s");
+    assert!(n < 1e-9, "normal jump: |D| = {n:e} 1/s next to the bed");
+    assert!(f > 1.0, "the full jump should show the slip in D: {f:e} 1/s");
+    let into = on_a_bed(Vector::<2>::new(0.0, -0.1), "normal", false);
+    let first: Vec<f64> = near_the_bed(&into).into_iter().filter(|&i| into.state.particles.pos[i][1] < 1.5 * DX).map(|i| into.rates.continuity[i].div_u).collect();
+    let mean = first.iter().sum::<f64>() / first.len() as f64;
+    eprintln!("moving into the bed at 0.1 m/s: mean D of the first row {mean:.3} 1/s");
+    assert!(first.len() > 20 && mean < -1.0, "the first row is compressed: mean D {mean} 1/s over {}", first.len());
+    // corrected: a wall in the support leaves the sums uncorrected, the rest of the layer not
+    let shear = |correction: bool| {
+        let mut w = on_a_bed(Vector::<2>::zeros(), "normal", correction);
+        for i in 0..w.state.particles.len() {
+            if w.state.particles.kind[i].is_fluid() {
+                w.state.particles.vel[i] = a() * w.state.particles.pos[i];
+            }
+        }
+        w.evaluate();
+        w
+    };
+    let (raw, corrected) = (shear(false), shear(true));
+    let p = &corrected.state.particles;
+    let walled = |i: usize| corrected.neighbours.of(i).iter().any(|&j| p.kind[j as usize].is_boundary());
+    let (mut near, mut far) = (0, 0);
+    for i in (0..p.len()).filter(|&i| p.kind[i].is_fluid() && p.completeness[i] >= sphi_core::passes::FULL_SUPPORT && p.pos[i][1] < 0.08) {
+        let (r, c) = (raw.rates.continuity[i].div_u, corrected.rates.continuity[i].div_u);
+        if walled(i) {
+            near += 1;
+            assert_eq!(r, c, "particle {i} with a wall in its support");
+        } else if p.pos[i][1] > corrected.radius() + DX && (p.pos[i][0] - 0.15).abs() < 0.15 - corrected.radius() - DX {
+            // (A r is not periodic: away from the box's periodic ends)
+            far += 1;
+            assert!((c - a().trace()).abs() < 1e-10 * a().norm(), "particle {i}: corrected D {c} against tr A");
+        }
+    }
+    assert!(near > 60 && far > 30, "{near} particles next to the wall, {far} corrected");
 }

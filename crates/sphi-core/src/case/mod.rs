@@ -37,7 +37,7 @@ pub use particles::ParticleSpec;
 pub use physics::Physics;
 pub use pressure::{Pressure, PressureModel};
 pub use probe::{Probe, ProbeKind};
-pub use sph::{Divergence, FallbackPair, Motion, ShiftingFreeSurface, ShiftingVelocity, Sph};
+pub use sph::{Divergence, FallbackPair, Motion, ShiftingFreeSurface, ShiftingVelocity, Sph, WallDivergence};
 pub use time::{Integrator, Time};
 pub use viscosity::{ViscousOperator, Viscosity};
 pub use wall::{BoxSolid, MotionKind, PistonProfile, Wall, WallBox, WallMesh, WallMotion, WallPlane, WallSide};

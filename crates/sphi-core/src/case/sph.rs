@@ -12,6 +12,9 @@ pub enum ShiftingVelocity {
     Local,
     /// the largest |u| of the fluid
     Max,
+    /// the largest |u_j| over the particle's support (itself included): at a stagnation
+    /// point of a moving flow the neighbours' speed, in fluid at rest none
+    Neighbours,
 }
 
 /// Which particles shifting moves along the free surface only (`sph.shifting_free_surface`).
@@ -52,6 +55,20 @@ pub enum Divergence {
     /// ("momentum transfer due to turbulent fluctuations"); this drops it from (5.21) too
     /// (docs/THEORY.md, "Energy and the divergence's neighbour velocity").
     Defiltered,
+}
+
+/// A wall's part of the velocity jump u_i − u_w in D(u|φ) (5.21) (`sph.wall_divergence`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum WallDivergence {
+    /// u_i − u_w, as (5.21) prints it with the wall's velocity for ũ_j
+    #[default]
+    Full,
+    /// its component along the wall's normal, n (n·(u_i − u_w)): a free-slip ghost, so
+    /// fluid sliding along a wall is not compressed by the slip (at n = 1 the full jump puts
+    /// it into D through ∇φ_1's sums on a disordered arrangement; docs/THEORY.md,
+    /// "Per-particle gradient correction")
+    Normal,
 }
 
 /// Which weight θ_ij a pair (i, j) takes where the surface fallback blends ∇φ_n into ∇w,
@@ -118,6 +135,9 @@ pub struct Sph {
     /// defiltered (u_i − u_j: energy-conserving with (5.20))
     #[serde(default)]
     pub divergence: Divergence,
+    /// a wall's part of u_i − u_w in D(u|φ): full, or along the wall's normal only
+    #[serde(default)]
+    pub wall_divergence: WallDivergence,
     /// particles with kernel completeness Σ w dΩ below this use φ_0 = w (0 = never)
     #[serde(default)]
     pub surface_fallback: f64,
@@ -131,6 +151,14 @@ pub struct Sph {
     /// B_i on the current arrangement (linear velocities exact on any arrangement)
     #[serde(default)]
     pub gradient_correction: bool,
+    /// the completeness Σ_j w_ij dΩ_j from which that correction applies (below it the
+    /// support is cut by a free surface)
+    #[serde(default = "d_gc_support")]
+    pub gradient_correction_support: f64,
+    /// and not for δ+-SPH's free-surface particles (Marrone et al. 2010) nor any particle
+    /// with one in its support
+    #[serde(default)]
+    pub gradient_correction_free_surface: bool,
     /// correct ∇φ_ij in G(p|φ) (5.20) by each particle's inverse moment matrix, pair by pair
     /// (p_i C_i + p_j C_j), where the support is clear of a free surface: momentum-conserving,
     /// and with `gradient_correction` the energy-conserving partner of the corrected divergence
@@ -163,6 +191,10 @@ fn d_skin() -> f64 {
     0.1
 }
 
+fn d_gc_support() -> f64 {
+    crate::passes::FULL_SUPPORT
+}
+
 fn d_shift_surface() -> f64 {
     0.95
 }
@@ -183,10 +215,13 @@ impl Default for Sph {
             fit: true,
             motion: d_motion(),
             divergence: Default::default(),
+            wall_divergence: Default::default(),
             surface_fallback: 0.0,
             surface_fallback_pair: Default::default(),
             lattice_correction: false,
             gradient_correction: false,
+            gradient_correction_support: d_gc_support(),
+            gradient_correction_free_surface: false,
             pressure_gradient_correction: false,
             shifting: 0.0,
             shifting_velocity: ShiftingVelocity::Local,
@@ -253,6 +288,10 @@ impl Sph {
         }
         if s.shifting_surface > 1.0 {
             return Err(invalid("sph.shifting_surface", format!("must be in [0, 1], got {}", s.shifting_surface)));
+        }
+        nonneg("sph.gradient_correction_support", s.gradient_correction_support)?;
+        if s.gradient_correction_support > 1.0 {
+            return Err(invalid("sph.gradient_correction_support", format!("must be in [0, 1] (a completeness), got {}", s.gradient_correction_support)));
         }
         nonneg("sph.surface_fallback", s.surface_fallback)?;
         if s.surface_fallback > 1.0 {

@@ -49,8 +49,9 @@ pub struct Packed<const D: usize> {
     pub kind: Kind,
     /// a dry boundary particle: left out of the sums, it only repels
     pub dry: bool,
-    /// a full support: the FIT's completeness Σ_j w_ij dΩ_j at least [`FULL_SUPPORT`] (always,
-    /// without the FIT, which does not sum it)
+    /// a full support for the divergence's gradient correction: the FIT's completeness
+    /// Σ_j w_ij dΩ_j at least `sph.gradient_correction_support` ([`FULL_SUPPORT`] unless set;
+    /// always without the FIT, which does not sum it)
     pub full: bool,
 }
 
@@ -98,10 +99,14 @@ impl<const D: usize> Default for Packed<D> {
 }
 
 /// Pack the particles' current fields (after the FIT) with their volumes `vol`, the weight
-/// θ of φ_n from the completeness and p/ρ as the pressure gradient reads it.
+/// θ of φ_n from the completeness, p/ρ as the pressure gradient reads it, and whether the
+/// completeness is at least `full_from` and the particle is not marked in `near_surface`
+/// (empty: none is).
 pub fn pack<const D: usize>(
     pt: &Particles<D>,
     vol: &[f64],
+    full_from: f64,
+    near_surface: &[bool],
     theta: impl Fn(f64) -> f64 + Sync,
     p_over_rho: impl Fn(f64, f64) -> f64 + Sync,
     out: &mut Vec<Packed<D>>,
@@ -122,7 +127,7 @@ pub fn pack<const D: usize>(
             theta: theta(pt.completeness[i]),
             kind: pt.kind[i],
             dry: pt.dry[i],
-            full: pt.completeness[i] >= FULL_SUPPORT,
+            full: pt.completeness[i] >= full_from && !near_surface.get(i).copied().unwrap_or(false),
         };
     });
 }

@@ -1,7 +1,7 @@
 //! D(u|φ) (5.21) and ∇u: the velocity divergence of the continuity and pressure equations,
 //! with the neighbour velocity the case chooses (`sph.divergence`).
 
-use crate::case::Divergence;
+use crate::case::{Divergence, WallDivergence};
 use crate::passes::rates::{ContinuityRate, Matrix};
 use crate::passes::terms::{ContinuityTerm, PairView};
 use crate::passes::Packed;
@@ -17,15 +17,25 @@ use crate::passes::Packed;
 /// the arrangement along its own strain, and ∇φ_n's moment is far more sensitive to that
 /// than ∇w's; uncorrected, tr((B/(−ρβ) − 1)∇u) has one sign over the whole flow and the
 /// continuity equation dilates the fluid (docs/THEORY.md, "Per-particle gradient
-/// correction"). Where the support is truncated (the completeness below
-/// [`crate::passes::FULL_SUPPORT`]: a free surface, where B_i⁻¹ would amplify the missing
-/// part of the sum) or B_i singular the sums are used uncorrected.
+/// correction"). Where the support is truncated (the completeness below `full_support`,
+/// [`crate::passes::FULL_SUPPORT`] by default: a free surface, where B_i⁻¹ would amplify the
+/// missing part of the sum), holds a wall particle, or B_i is singular, the sums are used
+/// uncorrected: the wall's velocity is not a linear continuation of the fluid's (the fluid
+/// slides along it), and corrected next to a bed the n = 1 dam break lost particles along
+/// the bed and the walls (docs/THEORY.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct VelocityDivergence {
     /// the neighbour velocity in (5.21): ũ_j as printed or u_j
     pub neighbour: Divergence,
     /// divide by the moment matrix B_i of the current arrangement (`sph.gradient_correction`)
     pub correction: bool,
+    /// the completeness from which the correction applies (`sph.gradient_correction_support`)
+    pub full_support: f64,
+    /// not at δ+-SPH's free surface nor with it in the support
+    /// (`sph.gradient_correction_free_surface`)
+    pub free_surface: bool,
+    /// a wall's part of u_i − u_w: full, or along its normal (`sph.wall_divergence`)
+    pub wall: WallDivergence,
 }
 
 /// The sums of (5.21) and of ∇u (and, corrected, the divergence's tensor and the moment).
@@ -35,6 +45,8 @@ pub struct DivergenceSums<const D: usize> {
     grad: Matrix<D>,
     div_tensor: Matrix<D>,
     moment: Matrix<D>,
+    /// a wall particle in the support: left uncorrected
+    walls: bool,
 }
 
 impl<const D: usize> ContinuityTerm<D> for VelocityDivergence {
@@ -42,19 +54,28 @@ impl<const D: usize> ContinuityTerm<D> for VelocityDivergence {
     #[inline(always)]
     fn start(&self, _si: &Packed<D>) -> Self::Sums {
         let z = Matrix::<D>::zeros();
-        DivergenceSums { div: 0.0, grad: z, div_tensor: z, moment: z }
+        DivergenceSums { div: 0.0, grad: z, div_tensor: z, moment: z, walls: false }
     }
     #[inline(always)]
     fn pair(&self, s: &mut Self::Sums, v: &PairView<D>) {
         let (si, sj, q) = (v.si, v.sj, v.q);
         // `sph.divergence = "defiltered"` takes u_j for ũ_j (energy-conserving with (5.20))
         let u_div = if sj.kind.is_boundary() || self.neighbour == Divergence::Defiltered { sj.vel } else { sj.vel_s };
-        s.div += sj.rho_s * (si.vel - u_div).dot(&q.gphi) * q.vol;
+        let mut rel = si.vel - u_div;
+        if sj.kind.is_boundary() && self.wall == WallDivergence::Normal {
+            // the free-slip ghost: the slip along the wall is no jump of the divergence (with
+            // the full jump, at n = 1 ∇φ_1's sums on a disordered arrangement turn the slip
+            // into D: test `a_wall_in_the_divergence_sees_only_the_normal_jump`)
+            let n = &v.nb.normal[v.j];
+            rel = n * n.dot(&rel);
+        }
+        s.div += sj.rho_s * rel.dot(&q.gphi) * q.vol;
         s.grad += (si.vel - sj.vel_s) * q.gphi.transpose() * (sj.rho_s * q.vol);
         if self.correction {
             let gc = q.gphi * (sj.rho_s * q.vol);
-            s.div_tensor += (si.vel - u_div) * gc.transpose();
+            s.div_tensor += rel * gc.transpose();
             s.moment += q.dx * gc.transpose();
+            s.walls |= sj.kind.is_boundary();
         }
     }
     /// D(u|φ), ∇u, dρ/dt = −ρ D(u|φ) (5.29), and −D(u|φ) as the start of (5.30)'s
@@ -64,7 +85,7 @@ impl<const D: usize> ContinuityTerm<D> for VelocityDivergence {
         // no conditioning test: on a strongly strained arrangement ∇φ_1's moment can be near
         // singular or of the wrong sign along one axis, and there the correction is needed
         // most (the Taylor–Green vortex at n = 1 is lost with |det| ≥ 0.01 required)
-        let inverse = if self.correction && si.full { s.moment.try_inverse() } else { None };
+        let inverse = if self.correction && si.full && !s.walls { s.moment.try_inverse() } else { None };
         if let Some(b_inv) = inverse {
             r.div_u = (s.div_tensor * b_inv).trace();
             r.grad_u = s.grad * b_inv;

@@ -101,7 +101,7 @@ impl<const D: usize> Scheme<D> {
             c,
             closure,
             fit: s.fit,
-            divergence: VelocityDivergence { neighbour: s.divergence, correction: s.gradient_correction },
+            divergence: VelocityDivergence { neighbour: s.divergence, correction: s.gradient_correction, full_support: s.gradient_correction_support, free_surface: s.gradient_correction_free_surface, wall: s.wall_divergence },
             density_diffusion: (pr.delta > 0.0).then_some(DensityDiffusion { delta: pr.delta, h, c, inv_c2: 1.0 / (c * c), hydro, gravity, gradients: pr.delta_gradients }),
             pressure_diffusion: (pr.model == PressureModel::Equation && pr.diffusion && ph.alpha > 0.0)
                 .then_some(PressureDiffusion { alpha: ph.alpha, heat_ratio: ph.heat_capacity_ratio, closure, hydro, gravity }),
@@ -122,7 +122,7 @@ impl<const D: usize> Scheme<D> {
                 coefficient: s.shifting,
                 surface: s.shifting_surface,
                 delta_plus: s.shifting_free_surface == ShiftingFreeSurface::DeltaPlus,
-                global_velocity: s.shifting_velocity == ShiftingVelocity::Max,
+                velocity: s.shifting_velocity,
                 volume_relaxation: s.shifting_volume_relaxation,
                 h,
                 dx,
@@ -165,7 +165,12 @@ impl<const D: usize> Scheme<D> {
         let mut v = vec![
             format!("closure: {:?} (c = {} m/s)", self.closure.model, self.c),
             format!("FIT: {}", if self.fit { "on" } else { "off" }),
-            format!("divergence: neighbour velocity {:?}", self.divergence.neighbour),
+            format!(
+                "divergence: neighbour velocity {:?}, walls {:?}{}",
+                self.divergence.neighbour,
+                self.divergence.wall,
+                if self.divergence.correction { ", corrected" } else { "" }
+            ),
             format!(
                 "pressure gradient{}{}",
                 if self.pressure_gradient.corrected { ", corrected" } else { "" },
@@ -197,7 +202,11 @@ impl<const D: usize> Scheme<D> {
             v.push(format!("surface fallback: below completeness {}, pair weight {:?}", self.surface.threshold, self.surface.pair));
         }
         if let Some(s) = &self.shifting {
-            v.push(format!("shifting: A = {}{}", s.coefficient, if s.global_velocity { ", U = max |u|" } else { "" }));
+            v.push(format!("shifting: A = {}{}", s.coefficient, match s.velocity {
+                ShiftingVelocity::Local => "",
+                ShiftingVelocity::Max => ", U = max |u|",
+                ShiftingVelocity::Neighbours => ", U = max |u| over the support",
+            }));
         }
         v
     }

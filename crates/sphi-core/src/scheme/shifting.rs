@@ -30,13 +30,14 @@
 //! case is then at rest under it.
 
 use super::free_surface::{self, SurfacePoint};
+use crate::case::ShiftingVelocity;
 use crate::filters::kernel_table::KernelTable;
 use crate::neighbours::{NeighbourList, Periodicity};
 use crate::particles::{Particles, Vector};
 use crate::passes::rates::ContinuityRate;
 use rayon::prelude::*;
 
-/// The shifting part: δr = −A h U Δt ∇C (U = |u_i|, or the fluid's largest |u|), along the
+/// The shifting part: δr = −A h U Δt ∇C (U = |u_i|, the fluid's largest |u| or the support's), along the
 /// surface below `surface` completeness.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Shifting {
@@ -46,8 +47,8 @@ pub struct Shifting {
     pub surface: f64,
     /// the free surface and its vicinity of δ+-SPH instead of the completeness rule
     pub delta_plus: bool,
-    /// U = the largest |u| of the fluid instead of each particle's |u_i|
-    pub global_velocity: bool,
+    /// U: each particle's |u_i|, the fluid's largest |u| or the largest over its support
+    pub velocity: ShiftingVelocity,
     /// κ: the fraction of C/C_lattice − 1 by which a full-support particle's density is relaxed per
     /// shift (0 = off; δ+ only)
     pub volume_relaxation: f64,
@@ -111,7 +112,7 @@ impl Shifting {
         let c_lattice = if self.volume_relaxation > 0.0 { table.lattice_completeness::<D>(h / self.dx) } else { 1.0 };
         let n = pt.len();
         // the fluid's largest |u| (a maximum: the same in any order)
-        let umax = if self.global_velocity { (0..n).filter(|&i| pt.kind[i].is_fluid()).map(|i| pt.vel[i].norm()).fold(0.0, f64::max) } else { 0.0 };
+        let umax = if self.velocity == ShiftingVelocity::Max { (0..n).filter(|&i| pt.kind[i].is_fluid()).map(|i| pt.vel[i].norm()).fold(0.0, f64::max) } else { 0.0 };
         shifts.resize(n, Shift::default());
         shifts.par_iter_mut().enumerate().for_each(|(i, s)| {
             *s = Shift::default();
@@ -127,6 +128,8 @@ impl Shifting {
             // δ+-SPH: the normals of the surface particles in the support, kernel-weighted
             let mut n_near = Vector::<D>::zeros();
             let mut near_surface = false;
+            // the largest |u| over the support (`ShiftingVelocity::Neighbours`)
+            let mut u_support = pt.vel[i].norm();
             for &j in nl.of(i) {
                 let j = j as usize;
                 if pt.dry[j] {
@@ -145,6 +148,9 @@ impl Shifting {
                 grad_c += gw * (tensile * vol);
                 grad_p += gw * ((pt.p[j] - pt.p[i]) * vol);
                 grad_rho += gw * ((pt.rho[j] - pt.rho[i]) * vol);
+                if self.velocity == ShiftingVelocity::Neighbours && pt.kind[j].is_fluid() {
+                    u_support = u_support.max(pt.vel[j].norm());
+                }
                 if self.delta_plus && surf[j].surface {
                     n_near += surf[j].normal * kv.w;
                     near_surface = true;
@@ -153,7 +159,12 @@ impl Shifting {
             if c < 0.5 {
                 return; // splash: less than half a support
             }
-            let mut dr = -grad_c * (self.coefficient * h * if self.global_velocity { umax } else { pt.vel[i].norm() } * dt);
+            let u = match self.velocity {
+                ShiftingVelocity::Local => pt.vel[i].norm(),
+                ShiftingVelocity::Max => umax,
+                ShiftingVelocity::Neighbours => u_support,
+            };
+            let mut dr = -grad_c * (self.coefficient * h * u * dt);
             if self.delta_plus {
                 // at the surface or near it: keep the part along the surface
                 let n = if surf[i].surface { surf[i].normal } else { n_near.try_normalize(0.0).unwrap_or(n_near) };

@@ -58,6 +58,10 @@ struct Workspaces<const D: usize> {
     /// ⟨∇ρ⟩_i of δ-SPH in Antuono et al.'s form (`pressure.delta_gradients`)
     density_gradient: Vec<crate::particles::Vector<D>>,
     shifts: ShiftWork<D>,
+    /// δ+-SPH's free surface at the evaluated state and whether each particle is at it or
+    /// has it in its support (`sph.gradient_correction_free_surface`)
+    surface: Vec<crate::scheme::free_surface::SurfacePoint<D>>,
+    near_surface: Vec<bool>,
     guards: GuardWork<D>,
     reorder: Reorder<D>,
 }
@@ -163,7 +167,7 @@ impl<const D: usize> World<D> {
     /// (they do not grow with the particles).
     pub fn memory_bytes(&self) -> usize {
         let w = &self.work;
-        let work = bytes_of(&w.vol) + bytes_of(&w.packed) + w.wall.memory_bytes() + bytes_of(&w.sigma_wall) + bytes_of(&w.correction) + bytes_of(&w.viscous_offset) + bytes_of(&w.density_gradient) + w.shifts.memory_bytes() + w.guards.memory_bytes() + w.reorder.memory_bytes();
+        let work = bytes_of(&w.vol) + bytes_of(&w.packed) + w.wall.memory_bytes() + bytes_of(&w.sigma_wall) + bytes_of(&w.correction) + bytes_of(&w.viscous_offset) + bytes_of(&w.density_gradient) + w.shifts.memory_bytes() + bytes_of(&w.surface) + bytes_of(&w.near_surface) + w.guards.memory_bytes() + w.reorder.memory_bytes();
         self.state.particles.memory_bytes()
             + self.rates.memory_bytes()
             + self.integrator.memory_bytes()
@@ -209,8 +213,17 @@ impl<const D: usize> World<D> {
         w.vol.par_iter_mut().enumerate().for_each(|(i, v)| *v = pt.mass[i] / pt.rho[i]);
         let t2 = Instant::now();
         passes::fit::smooth(pt, &w.vol, nl, per, table, h, scheme.fit);
+        if scheme.divergence.correction && scheme.divergence.free_surface {
+            crate::scheme::free_surface::detect(pt, nl, per, table, h, &mut w.surface);
+            let surf = &w.surface;
+            w.near_surface.resize(n, false);
+            w.near_surface.par_iter_mut().enumerate().for_each(|(i, near)| {
+                *near = surf[i].surface || nl.of(i).iter().any(|&j| surf[j as usize].surface);
+            });
+        }
+        let near: &[bool] = if scheme.divergence.correction && scheme.divergence.free_surface { &w.near_surface } else { &[] };
         let (surface, gradient) = (&scheme.surface, &scheme.pressure_gradient);
-        passes::pack(pt, &w.vol, |c| surface.theta(c), |p, rho| gradient.p_over_rho(p, rho), &mut w.packed);
+        passes::pack(pt, &w.vol, scheme.divergence.full_support, near, |c| surface.theta(c), |p, rho| gradient.p_over_rho(p, rho), &mut w.packed);
         let t3 = Instant::now();
         let kernel = PairKernel::new(&w.packed, per, table, h, scheme.surface.pair);
         if scheme.pressure_gradient.corrected {
