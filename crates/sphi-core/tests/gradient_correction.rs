@@ -91,6 +91,17 @@ fn truncated_supports_are_left_uncorrected() {
     assert!(interior(&corrected).iter().any(|&i| raw.rates.continuity[i].div_u != corrected.rates.continuity[i].div_u));
 }
 
+/// `sph.gradient_correction_free_surface` without the correction it qualifies is an error
+/// naming the key.
+#[test]
+fn the_free_surface_rule_needs_the_correction() {
+    let set = ["sph.gradient_correction_free_surface=true".to_string()];
+    let e = sphi_core::case::Case::from_toml_str(BED, &set).unwrap_err().to_string();
+    assert!(e.contains("sph.gradient_correction_free_surface") && e.contains("sph.gradient_correction = true"), "{e}");
+    let set = ["sph.gradient_correction_free_surface=true".to_string(), "sph.gradient_correction=true".to_string()];
+    assert!(sphi_core::case::Case::from_toml_str(BED, &set).is_ok());
+}
+
 /// `sph.gradient_correction_free_surface`: the particles at δ+-SPH's free surface (the
 /// patch's edge) or with one of them in their support are left uncorrected, bit for bit,
 /// the rest (the patch's middle) corrected, exact for the linear u.
@@ -186,8 +197,7 @@ fn corrected_pressure_gradient_needs_the_fit() {
 
 /// A layer periodic in x on a bed wall at rest (SPH-i n = 1, the FIT, the divergence
 /// corrected), its fluid jittered by ±0.15 Δx and moving at a uniform velocity `u`.
-fn on_a_bed(u: Vector<2>, wall_divergence: &str, correction: bool) -> World<2> {
-    let toml = r#"
+const BED: &str = r#"
 [domain]
 min = [0.0, -0.05]
 max = [0.3, 0.2]
@@ -215,8 +225,10 @@ model = "tait"
 [time]
 end = 0.01
 "#;
+
+fn on_a_bed(u: Vector<2>, wall_divergence: &str, correction: bool) -> World<2> {
     let set = [format!("sph.wall_divergence={wall_divergence}"), format!("sph.gradient_correction={correction}")];
-    let case = sphi_core::case::Case::from_toml_str(toml, &set).unwrap();
+    let case = sphi_core::case::Case::from_toml_str(BED, &set).unwrap();
     let mut w = sphi_core::setup::build::<2>(&case).unwrap();
     let mut rng = SplitMix(5);
     let p = &mut w.state.particles;
