@@ -25,8 +25,13 @@ fn disordered(n: usize, fit: bool, correction: bool) -> World<2> {
 }
 
 fn disordered_with(n: usize, fit: bool, correction: bool, free_surface: bool) -> World<2> {
+    disordered_case(n, fit, correction, free_surface, |_| {})
+}
+
+fn disordered_case(n: usize, fit: bool, correction: bool, free_surface: bool, edit: impl FnOnce(&mut sphi_core::case::Case)) -> World<2> {
     let h = smoothing_length(21.0, DX);
     let mut case = quiet_case(DX, 10.0);
+    edit(&mut case);
     case.sph.fit = fit;
     case.sph.gradient_correction = correction;
     case.sph.gradient_correction_free_surface = free_surface;
@@ -68,7 +73,8 @@ fn corrected_divergence_is_exact_for_a_linear_velocity_on_a_disordered_arrangeme
 fn corrected_velocity_gradient_is_exact_without_the_fit() {
     for correction in [false, true] {
         let w = disordered(0, false, correction);
-        let err = interior(&w).iter().map(|&i| (w.rates.continuity[i].grad_u - a()).norm()).fold(0.0, f64::max) / a().norm();
+        let grads = w.velocity_gradients();
+        let err = interior(&w).iter().map(|&i| (grads[i] - a()).norm()).fold(0.0, f64::max) / a().norm();
         if correction {
             assert!(err < 1e-10, "corrected ∇u off by {err:e} |A|");
         } else {
@@ -298,4 +304,29 @@ fn a_wall_in_the_divergence_sees_only_the_normal_jump() {
         }
     }
     assert!(near > 60 && far > 30, "{near} particles next to the wall, {far} corrected");
+}
+
+/// ∇u is summed in the pass only where the scheme reads it (σ, shifting); the diagnostics'
+/// on-demand sum over the last evaluation's packed fields and lists gives the same bits as
+/// the pass, corrected or not, with the FIT or without.
+#[test]
+fn velocity_gradients_on_demand_are_the_pass_s_bit_for_bit() {
+    for (n, fit, correction) in [(0, false, false), (1, true, false), (1, true, true)] {
+        // shifting reads ∇u: the pass sums it (the shift itself runs only in a step)
+        let w = disordered_case(n, fit, correction, false, |c| c.sph.shifting = 2.0);
+        assert!(w.scheme.divergence.gradient);
+        let again = w.sum_velocity_gradients();
+        let mut nonzero = 0;
+        for (i, g) in again.iter().enumerate() {
+            let pass = w.rates.continuity[i].grad_u;
+            assert!(g.iter().zip(pass.iter()).all(|(a, b)| a.to_bits() == b.to_bits()), "n {n}, particle {i}: {g} vs the pass's {pass}");
+            nonzero += usize::from(g.norm() > 0.1 * a().norm());
+        }
+        assert!(nonzero > N * N / 2, "n {n}: ∇u of u = A r should be about A: {nonzero} of {}", N * N);
+        // without σ and shifting the pass leaves it to the diagnostics
+        let quiet = disordered(n, fit, correction);
+        assert!(!quiet.scheme.divergence.gradient);
+        assert!(quiet.rates.continuity.iter().all(|r| r.grad_u.norm() == 0.0));
+        assert_eq!(quiet.velocity_gradients().len(), N * N);
+    }
 }

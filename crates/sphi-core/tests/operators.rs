@@ -114,10 +114,12 @@ fn divergence_and_gradient_of_linear_velocity() {
             w.state.particles.vel[i] = a * w.state.particles.pos[i];
         }
         w.evaluate();
+        // an inviscid scheme without shifting: ∇u is summed on demand
+        let grads = w.velocity_gradients();
         for &i in &interior(&w) {
             let div = w.rates.continuity[i].div_u;
             assert!((div - beta * a.trace()).abs() < 1e-9 * a.norm(), "n {n}: div {div} vs {}", beta * a.trace());
-            let g = w.rates.continuity[i].grad_u;
+            let g = grads[i];
             assert!((g - a * beta).norm() < 1e-9 * a.norm(), "n {n}: ∇u {g} vs {}", a * beta);
         }
     }

@@ -71,13 +71,14 @@ fn gradient_of_linear_pressure_and_velocity_in_3d() {
         w.evaluate();
         let inner = interior(&w);
         assert!(inner.len() >= 64, "{}", inner.len());
+        let grads = w.velocity_gradients();
         for &i in &inner {
             // ρ du/dt = −G(p) + (the linear velocity's viscous term: none, ν = 0)
             let gp = -w.rates.momentum[i].acc * w.state.particles.rho[i];
             assert!((gp - g * b).norm() < 1e-9 * g.norm(), "n {n} particle {i}: G(p) {gp:?} vs β g {:?}", g * b);
             let c = &w.rates.continuity[i];
             assert!((c.div_u - b * a.trace()).abs() < 1e-9 * a.norm(), "n {n}: div u {} vs {}", c.div_u, b * a.trace());
-            assert!((c.grad_u - a * b).norm() < 1e-9 * a.norm(), "n {n}: ∇u {} vs {}", c.grad_u, a * b);
+            assert!((grads[i] - a * b).norm() < 1e-9 * a.norm(), "n {n}: ∇u {} vs {}", grads[i], a * b);
         }
     }
 }

@@ -48,7 +48,8 @@ pub fn power_balance<const D: usize>(world: &World<D>, only_psi: bool) -> PowerB
     let ctx = world.pair_kernel();
     let body = world.forcing.at(world.eval_time);
     let mu = world.scheme.rho0 * world.scheme.viscosity.map_or(0.0, |v| v.nu);
-    let omega = |i: usize| (rc[i].grad_u - rc[i].grad_u.transpose()) * 0.5;
+    let grad_u = world.velocity_gradients();
+    let omega = |i: usize| (grad_u[i] - grad_u[i].transpose()) * 0.5;
     let per: Vec<[f64; 8]> = (0..pt.len())
         .into_par_iter()
         .map(|i| {
@@ -78,7 +79,7 @@ pub fn power_balance<const D: usize>(world: &World<D>, only_psi: bool) -> PowerB
                     div_omega += (omega(j) - om_i) * q.gphi * q.vol;
                 }
             }
-            let g = &rc[i].grad_u;
+            let g = &grad_u[i];
             let w2: f64 = (0..D).flat_map(|a| (0..D).map(move |b| (a, b))).map(|(a, b)| g[(a, b)] * g[(a, b)] - g[(a, b)] * g[(b, a)]).sum();
             [
                 pt.mass[i] * body.dot(&u_i),

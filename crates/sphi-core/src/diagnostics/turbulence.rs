@@ -88,6 +88,7 @@ pub fn turbulence<const D: usize>(world: &World<D>, nu_t: Option<&[f64]>) -> Tur
             acc
         })
         .collect();
+    let grad_u = world.velocity_gradients();
     let per_particle: Vec<([f64; 6], f64, f64, f64)> = (0..n)
         .into_par_iter()
         .map(|i| {
@@ -115,7 +116,7 @@ pub fn turbulence<const D: usize>(world: &World<D>, nu_t: Option<&[f64]>) -> Tur
                 }
                 eps += pt.rho[j] * s[j] * wv;
             }
-            let g = world.rates.continuity.get(i).map_or_else(crate::passes::rates::Matrix::<D>::zeros, |r| r.grad_u);
+            let g = grad_u.get(i).copied().unwrap_or_else(crate::passes::rates::Matrix::<D>::zeros);
             let trace = sgs_pairs::<D>().zip(hh).filter(|((a, b), _)| a == b).fold(0.0, |t, (_, v)| t + v);
             let omega = if D == 2 {
                 g[(1, 0)] - g[(0, 1)]

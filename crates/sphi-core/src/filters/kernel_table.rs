@@ -199,7 +199,10 @@ impl KernelTable {
     #[inline(always)]
     fn interval(&self, q: f64) -> Option<(f64, &[KernelValues; 2])> {
         let x = q * self.inv_dq;
-        let i = x as usize;
+        // through i32, a cheaper saturating conversion than to usize: the same index for
+        // −1 < x < 2³¹ and NaN (0); beyond, past the table (None) as before; q = r/h is never
+        // negative
+        let i = x as i32 as usize;
         if i >= self.table.len() {
             return None;
         }

@@ -55,10 +55,17 @@ impl<const D: usize> Skin<D> {
         }
         out.resize(pos.len());
         let r2 = radius * radius;
+        // without a periodic axis the displacement is r_i − r_j: one test here instead of one
+        // per axis and candidate (the same values)
+        let wrap = periodic.is_periodic();
         out.lists.par_iter_mut().zip(self.candidates.lists.par_iter()).enumerate().for_each(|(i, (list, cand))| {
             list.clear();
             let xi = &pos[i];
-            list.extend(cand.iter().copied().filter(|&j| periodic.displacement(xi, &pos[j as usize]).norm_squared() < r2));
+            if wrap {
+                list.extend(cand.iter().copied().filter(|&j| periodic.displacement(xi, &pos[j as usize]).norm_squared() < r2));
+            } else {
+                list.extend(cand.iter().copied().filter(|&j| (xi - pos[j as usize]).norm_squared() < r2));
+            }
             super::trim(list);
         });
         !keep

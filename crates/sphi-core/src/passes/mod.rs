@@ -167,6 +167,8 @@ pub struct PairKernel<'a, const D: usize> {
     blend: FallbackPair,
     /// the table's φ_n ≡ w (order 0): ∇φ_ij = ∇w_ij, whatever θ
     phi_is_w: bool,
+    /// a periodic axis: the minimum image; else r_ij = r_i − r_j
+    wrap: bool,
 }
 
 impl<const D: usize> Pair<D> {
@@ -187,7 +189,7 @@ impl<'a, const D: usize> PairKernel<'a, D> {
     /// The kernel over these packed fields, periodic images, table and h, with the surface fallback's pair rule.
     pub fn new(side: &'a [Packed<D>], per: &'a Periodicity<D>, table: &'a KernelTable, h: f64, blend: FallbackPair) -> Self {
         let phi_is_w = table.phi_is_w_everywhere();
-        PairKernel { side, per, table, h, inv_h: 1.0 / h, inv_hd1: 1.0 / h.powi(D as i32 + 1), blend, phi_is_w }
+        PairKernel { side, per, table, h, inv_h: 1.0 / h, inv_hd1: 1.0 / h.powi(D as i32 + 1), blend, phi_is_w, wrap: per.is_periodic() }
     }
 
     /// The smoothing length h.
@@ -215,7 +217,7 @@ impl<'a, const D: usize> PairKernel<'a, D> {
     #[inline(always)]
     pub fn pair(&self, i: usize, j: usize) -> Pair<D> {
         let (si, sj) = (&self.side[i], &self.side[j]);
-        let dx = self.per.displacement(&si.pos, &sj.pos);
+        let dx = if self.wrap { self.per.displacement(&si.pos, &sj.pos) } else { si.pos - sj.pos };
         let r = dx.norm();
         let re = pair_distance(r, self.h);
         let s = self.inv_hd1 / re;

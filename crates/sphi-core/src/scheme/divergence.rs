@@ -36,6 +36,9 @@ pub struct VelocityDivergence {
     pub free_surface: bool,
     /// a wall's part of u_i − u_w: full, or along its normal (`sph.wall_divergence`)
     pub wall: WallDivergence,
+    /// sum ∇u in the pass: the scheme reads it (σ, shifting); otherwise only diagnostics
+    /// do, and [`crate::world::World::velocity_gradients`] sums it on demand
+    pub gradient: bool,
 }
 
 /// The sums of (5.21) and of ∇u (and, corrected, the divergence's tensor and the moment).
@@ -70,7 +73,9 @@ impl<const D: usize> ContinuityTerm<D> for VelocityDivergence {
             rel = n * n.dot(&rel);
         }
         s.div += sj.rho_s * rel.dot(&q.gphi) * q.vol;
-        s.grad += (si.vel - sj.vel_s) * q.gphi.transpose() * (sj.rho_s * q.vol);
+        if self.gradient {
+            s.grad += (si.vel - sj.vel_s) * q.gphi.transpose() * (sj.rho_s * q.vol);
+        }
         if self.correction {
             let gc = q.gphi * (sj.rho_s * q.vol);
             s.div_tensor += rel * gc.transpose();

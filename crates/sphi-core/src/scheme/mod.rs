@@ -93,6 +93,10 @@ impl<const D: usize> Scheme<D> {
         let closure = Closure::of(case);
         // the diffusion terms see only the departure from rest (Fourtakas et al. 2019)
         let hydro = if pr.hydrostatic_diffusion { ph.rho0 } else { 0.0 };
+        // with Morris's operator ν is its pair term, and σ carries an eddy viscosity only
+        let viscosity = Viscosity::new(if vi.operator == ViscousOperator::Morris { 0.0 } else { ph.nu }, vi.smagorinsky, dx);
+        // ∇u is read by σ (2.10) and the shift's correction of u; else only by diagnostics
+        let viscous = viscosity.is_some();
         Scheme {
             name: s.scheme.clone().unwrap_or_else(|| "custom".into()),
             dx,
@@ -101,13 +105,12 @@ impl<const D: usize> Scheme<D> {
             c,
             closure,
             fit: s.fit,
-            divergence: VelocityDivergence { neighbour: s.divergence, correction: s.gradient_correction, full_support: s.gradient_correction_support, free_surface: s.gradient_correction_free_surface, wall: s.wall_divergence },
+            divergence: VelocityDivergence { neighbour: s.divergence, correction: s.gradient_correction, full_support: s.gradient_correction_support, free_surface: s.gradient_correction_free_surface, wall: s.wall_divergence, gradient: s.shifting > 0.0 || viscous },
             density_diffusion: (pr.delta > 0.0).then_some(DensityDiffusion { delta: pr.delta, h, c, inv_c2: 1.0 / (c * c), hydro, gravity, gradients: pr.delta_gradients }),
             pressure_diffusion: (pr.model == PressureModel::Equation && pr.diffusion && ph.alpha > 0.0)
                 .then_some(PressureDiffusion { alpha: ph.alpha, heat_ratio: ph.heat_capacity_ratio, closure, hydro, gravity }),
             pressure_gradient: PressureGradient { clamp_tension: pr.clamp_tension, corrected: s.pressure_gradient_correction },
-            // with Morris's operator ν is its pair term, and σ carries an eddy viscosity only
-            viscosity: Viscosity::new(if vi.operator == ViscousOperator::Morris { 0.0 } else { ph.nu }, vi.smagorinsky, dx),
+            viscosity,
             laminar: (vi.operator == ViscousOperator::Morris && ph.nu > 0.0).then(|| LaminarViscosity::new::<D>(ph.nu, vi.normalise, vi.defilter, table, h)),
             artificial_viscosity: (vi.artificial > 0.0).then_some(ArtificialViscosity {
                 alpha: vi.artificial,

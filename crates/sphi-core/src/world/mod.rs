@@ -157,6 +157,32 @@ impl<const D: usize> World<D> {
         PairKernel::new(&self.work.packed, &self.periodic, &self.table, self.scheme.h, self.scheme.surface.pair)
     }
 
+    /// ∇u of every particle at the last evaluation: the pass's own where the scheme sums it
+    /// (σ, shifting: [`crate::scheme::VelocityDivergence::gradient`]), else summed now by
+    /// [`Self::sum_velocity_gradients`] (only diagnostics read it then).
+    pub fn velocity_gradients(&self) -> Vec<Matrix<D>> {
+        if self.scheme.divergence.gradient {
+            self.rates.continuity.iter().map(|r| r.grad_u).collect()
+        } else {
+            self.sum_velocity_gradients()
+        }
+    }
+
+    /// ∇u of the last evaluation summed again: the divergence term's pass over the same
+    /// packed fields and neighbour lists, so the same operations in the same order as the
+    /// evaluation's pass would have taken (the same bits; test
+    /// `velocity_gradients_on_demand_are_the_pass_s_bit_for_bit`). Zero before a first evaluation.
+    pub fn sum_velocity_gradients(&self) -> Vec<Matrix<D>> {
+        let n = self.rates.continuity.len();
+        let mut out = vec![crate::passes::rates::ContinuityRate::<D>::default(); n];
+        if self.work.packed.len() == n && self.neighbours.lists.len() == n {
+            let div = crate::scheme::VelocityDivergence { gradient: true, ..self.scheme.divergence };
+            let nb = Neighbourhood { normal: &self.state.particles.normal, ..Neighbourhood::EMPTY };
+            dit::run(&Continuity(&div), &self.pair_kernel(), &nb, &self.neighbours, out.par_iter_mut());
+        }
+        out.into_iter().map(|r| r.grad_u).collect()
+    }
+
     /// The particles removed by the guards since the last call.
     pub fn drain_removals(&mut self) -> std::vec::Drain<'_, Removal<D>> {
         self.work.guards.removals.drain(..)
