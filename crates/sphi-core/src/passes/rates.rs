@@ -17,7 +17,9 @@ pub struct ContinuityRate<const D: usize> {
     pub dp: f64,
     /// D(u|φ) (5.21)
     pub div_u: f64,
-    /// ∇u, rows = components of u
+    /// ∇u, rows = components of u, where the scheme sums it in the pass (σ, shifting:
+    /// `VelocityDivergence::gradient`), else 0: read it through
+    /// [`crate::world::World::velocity_gradients`]
     pub grad_u: Matrix<D>,
     /// deviatoric stress σ (2.10); for boundary particles the fluid's, continued into the wall
     pub sigma: Matrix<D>,
