@@ -97,15 +97,17 @@ fn truncated_supports_are_left_uncorrected() {
     assert!(interior(&corrected).iter().any(|&i| raw.rates.continuity[i].div_u != corrected.rates.continuity[i].div_u));
 }
 
-/// `sph.gradient_correction_free_surface` without the correction it qualifies is an error
-/// naming the key.
+/// `sph.gradient_correction_free_surface` or `sph.gradient_correction_support` without the
+/// correction they qualify is an error naming the key.
 #[test]
-fn the_free_surface_rule_needs_the_correction() {
-    let set = ["sph.gradient_correction_free_surface=true".to_string()];
-    let e = sphi_core::case::Case::from_toml_str(BED, &set).unwrap_err().to_string();
-    assert!(e.contains("sph.gradient_correction_free_surface") && e.contains("sph.gradient_correction = true"), "{e}");
-    let set = ["sph.gradient_correction_free_surface=true".to_string(), "sph.gradient_correction=true".to_string()];
-    assert!(sphi_core::case::Case::from_toml_str(BED, &set).is_ok());
+fn the_correction_s_qualifiers_need_the_correction() {
+    for key in ["sph.gradient_correction_free_surface=true", "sph.gradient_correction_support=0.97"] {
+        let name = key.split('=').next().unwrap();
+        let e = sphi_core::case::Case::from_toml_str(BED, &[key.to_string()]).unwrap_err().to_string();
+        assert!(e.contains(name) && e.contains("sph.gradient_correction = true"), "{e}");
+        let set = [key.to_string(), "sph.gradient_correction=true".to_string()];
+        assert!(sphi_core::case::Case::from_toml_str(BED, &set).is_ok(), "{key}");
+    }
 }
 
 /// `sph.gradient_correction_free_surface`: the particles at δ+-SPH's free surface (the

@@ -293,6 +293,9 @@ impl Sph {
         if s.gradient_correction_support > 1.0 {
             return Err(invalid("sph.gradient_correction_support", format!("must be in [0, 1] (a completeness), got {}", s.gradient_correction_support)));
         }
+        if s.gradient_correction_support != d_gc_support() && !s.gradient_correction {
+            return Err(invalid("sph.gradient_correction_support", "says where sph.gradient_correction applies: it needs sph.gradient_correction = true"));
+        }
         if s.gradient_correction_free_surface && !s.gradient_correction {
             return Err(invalid("sph.gradient_correction_free_surface", "says where sph.gradient_correction is not applied: it needs sph.gradient_correction = true"));
         }
