@@ -192,28 +192,37 @@ fn density_guard_removes_exactly_the_particles_outside_its_range() {
 
 #[test]
 fn a_non_finite_field_leaves_the_last_good_state() {
-    // the tank with a fixed Δt 10× its acoustic limit: it blows up within a few steps
-    let mut w = falling_dt();
-    let (err, good) = loop {
-        let good = w.state.particles.pos.clone();
-        let (t, s) = (w.state.clock.time, w.state.clock.step);
-        match w.step() {
-            Ok(_) => assert!(w.state.clock.step < 2000, "no blow-up"),
-            Err(e) => {
-                assert_eq!((w.state.clock.time, w.state.clock.step), (t, s), "time and step back at the last good state");
-                break (e, good);
+    // the tank with a fixed Δt 10× its acoustic limit: it blows up within a few steps; the
+    // whole evolved state (Verlet's previous one too) is the one before the failed step
+    for integrator in ["predictor-corrector", "verlet"] {
+        let mut w = falling_dt(integrator);
+        let fields = |w: &World<2>| {
+            let p = &w.state.particles;
+            (p.pos.clone(), p.vel.clone(), p.rho.clone(), p.p.clone(), p.vel_prev.clone(), p.rho_prev.clone(), p.p_prev.clone())
+        };
+        let (err, good) = loop {
+            let good = fields(&w);
+            let (t, s) = (w.state.clock.time, w.state.clock.step);
+            match w.step() {
+                Ok(_) => assert!(w.state.clock.step < 2000, "{integrator}: no blow-up"),
+                Err(e) => {
+                    assert!(s > 1, "{integrator}: blew up at the first step");
+                    assert_eq!((w.state.clock.time, w.state.clock.step), (t, s), "{integrator}: time and step back at the last good state");
+                    break (e, good);
+                }
             }
-        }
-    };
-    assert!(matches!(err, SolverError::NonFinite { .. }), "{err}");
-    assert_eq!(w.state.particles.pos, good, "positions back at the last good state");
-    assert!(w.state.particles.vel.iter().all(|v| v.iter().all(|x| x.is_finite())));
+        };
+        assert!(matches!(err, SolverError::NonFinite { .. }), "{integrator}: {err}");
+        assert!(fields(&w) == good, "{integrator}: the state back at the last good one");
+        assert!(w.state.particles.vel.iter().all(|v| v.iter().all(|x| x.is_finite())));
+    }
 }
 
 /// The hydrostatic tank with Δt = 2 ms (its acoustic limit is 0.2 Δx/c ≈ 1.2e-4 s).
-fn falling_dt() -> World<2> {
+fn falling_dt(integrator: &str) -> World<2> {
     let text = include_str!("../../../cases/hydrostatic.toml");
     // without the density guard, which would remove the first particles to blow up
-    let case = Case::from_toml_str(text, &["time.dt=2e-3".into(), "guards.density_range=[0.0, inf]".into()]).unwrap();
+    let keys = ["time.dt=2e-3".into(), "guards.density_range=[0.0, inf]".into(), format!("time.integrator={integrator:?}")];
+    let case = Case::from_toml_str(text, &keys).unwrap();
     sphi_core::setup::build::<2>(&case).unwrap()
 }
