@@ -234,4 +234,25 @@ impl<'a, const D: usize> PairKernel<'a, D> {
         let (dw_r, dphi_r) = (kv.dw * s, d * s);
         Pair { dx, r, kv, gphi: dx * dphi_r, gw: dx * dw_r, dw_r, dphi_r, vol: sj.vol }
     }
+
+    /// The pair (j, i) from `q`, the pair (i, j): what [`Self::pair`]`(j, i)` gives, bit for
+    /// bit, without its square root, division and table reads (r and the kernel values are
+    /// the same; r_ji is computed as r_j − r_i, not negated, for the same signed zeros).
+    #[inline(always)]
+    pub fn mirror(&self, q: &Pair<D>, i: usize, j: usize) -> Pair<D> {
+        let (si, sj) = (&self.side[i], &self.side[j]);
+        let dx = if self.wrap { self.per.displacement(&sj.pos, &si.pos) } else { sj.pos - si.pos };
+        if self.phi_is_w {
+            let gw = dx * q.dw_r;
+            return Pair { dx, gphi: gw, gw, vol: si.vol, ..*q };
+        }
+        let dphi_r = if self.blend == FallbackPair::Min {
+            q.dphi_r
+        } else {
+            let kv = &q.kv;
+            let theta = self.pair_weight(sj.theta, si.theta);
+            (kv.dw + theta * (kv.dphi - kv.dw)) * (self.inv_hd1 / pair_distance(q.r, self.h))
+        };
+        Pair { dx, gphi: dx * dphi_r, gw: dx * q.dw_r, dphi_r, vol: si.vol, ..*q }
+    }
 }

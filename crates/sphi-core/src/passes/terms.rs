@@ -53,11 +53,18 @@ impl<const D: usize> Neighbourhood<'static, D> {
 /// Its `finish` runs in the tuple's order, each adding to the particle's rates.
 pub trait ContinuityTerm<const D: usize>: Sync {
     /// the term's running sums for one particle
-    type Sums: Copy + Send;
+    type Sums: Copy + Send + 'static;
     /// The sums before the first pair.
     fn start(&self, si: &Packed<D>) -> Self::Sums;
     /// The pair (i, j), j not a dry boundary particle.
     fn pair(&self, s: &mut Self::Sums, v: &PairView<D>);
+    /// Both sides of a pair of fluid particles, `v` as i sees it and `w` as j does: each as
+    /// [`Self::pair`] gives it (a term may share what the sides have in common, bit for bit).
+    #[inline(always)]
+    fn pair_both(&self, si: &mut Self::Sums, sj: &mut Self::Sums, v: &PairView<D>, w: &PairView<D>) {
+        self.pair(si, v);
+        self.pair(sj, w);
+    }
     /// Add the term's results to the particle's rates.
     fn finish(&self, s: Self::Sums, si: &Packed<D>, r: &mut ContinuityRate<D>);
 }
@@ -113,17 +120,25 @@ pub trait MomentumTerm<const D: usize>: Sync {
     fn dry_pair(&self, _v: &PairView<D>) -> Option<Vector<D>> {
         None
     }
+    /// Both sides of a pair of fluid particles, `v` as i sees it and `w` as j does: each as
+    /// [`Self::pair`] gives it (a term may share what the sides have in common, bit for bit).
+    #[inline(always)]
+    fn pair_both(&self, v: &PairView<D>, w: &PairView<D>) -> (Vector<D>, Vector<D>) {
+        (self.pair(v), self.pair(w))
+    }
 }
 
 /// A tuple of continuity terms run together (implemented for terms, `Option`s of terms and
 /// tuples of those).
 pub trait ContinuityTerms<const D: usize>: Sync {
     /// each term's running sums, in the tuple's order
-    type Sums: Copy + Send;
+    type Sums: Copy + Send + 'static;
     /// Every member's sums before the first pair.
     fn start(&self, si: &Packed<D>) -> Self::Sums;
     /// Add the pair to every member's sums.
     fn pair(&self, s: &mut Self::Sums, v: &PairView<D>);
+    /// Both sides of a pair of fluid particles into every member's sums.
+    fn pair_both(&self, si: &mut Self::Sums, sj: &mut Self::Sums, v: &PairView<D>, w: &PairView<D>);
     /// Every member's results, in the tuple's order.
     fn finish(&self, s: Self::Sums, si: &Packed<D>, r: &mut ContinuityRate<D>);
 }
@@ -132,13 +147,16 @@ pub trait ContinuityTerms<const D: usize>: Sync {
 /// a pair's contributions also go to the pair's [`Channels`].
 pub trait MomentumTerms<const D: usize>: Sync {
     /// each term's running sum, in the tuple's order
-    type Sums: Copy + Send;
+    type Sums: Copy + Send + 'static;
     /// Every term's sum at zero.
     fn zero(&self) -> Self::Sums;
     /// Add the pair's term of each member to its sum and to the pair's channels.
     fn pair(&self, s: &mut Self::Sums, v: &PairView<D>, c: &mut Channels<D>);
     /// The same for a dry boundary particle j.
     fn dry_pair(&self, s: &mut Self::Sums, v: &PairView<D>, c: &mut Channels<D>);
+    /// Both sides of a pair of fluid particles into every term's sums (no channels: a fluid
+    /// j is no paddle).
+    fn pair_both(&self, si: &mut Self::Sums, sj: &mut Self::Sums, v: &PairView<D>, w: &PairView<D>);
     /// Add each term's sum to its channel, in the tuple's order.
     fn finish(&self, s: Self::Sums, c: &mut Channels<D>);
 }
@@ -152,6 +170,10 @@ impl<const D: usize, T: ContinuityTerm<D>> ContinuityTerms<D> for &T {
     #[inline(always)]
     fn pair(&self, s: &mut Self::Sums, v: &PairView<D>) {
         ContinuityTerm::pair(*self, s, v)
+    }
+    #[inline(always)]
+    fn pair_both(&self, si: &mut Self::Sums, sj: &mut Self::Sums, v: &PairView<D>, w: &PairView<D>) {
+        ContinuityTerm::pair_both(*self, si, sj, v, w)
     }
     #[inline(always)]
     fn finish(&self, s: Self::Sums, si: &Packed<D>, r: &mut ContinuityRate<D>) {
@@ -169,6 +191,12 @@ impl<const D: usize, T: ContinuityTerm<D>> ContinuityTerms<D> for Option<&T> {
     fn pair(&self, s: &mut Self::Sums, v: &PairView<D>) {
         if let (Some(t), Some(s)) = (self, s) {
             t.pair(s, v)
+        }
+    }
+    #[inline(always)]
+    fn pair_both(&self, si: &mut Self::Sums, sj: &mut Self::Sums, v: &PairView<D>, w: &PairView<D>) {
+        if let (Some(t), Some(si), Some(sj)) = (self, si, sj) {
+            t.pair_both(si, sj, v, w)
         }
     }
     #[inline(always)]
@@ -199,6 +227,12 @@ impl<const D: usize, T: MomentumTerm<D>> MomentumTerms<D> for &T {
         }
     }
     #[inline(always)]
+    fn pair_both(&self, si: &mut Vector<D>, sj: &mut Vector<D>, v: &PairView<D>, w: &PairView<D>) {
+        let (fi, fj) = MomentumTerm::pair_both(*self, v, w);
+        *si += fi;
+        *sj += fj;
+    }
+    #[inline(always)]
     fn finish(&self, s: Vector<D>, c: &mut Channels<D>) {
         c.add(T::CHANNEL, s);
     }
@@ -223,6 +257,12 @@ impl<const D: usize, T: MomentumTerm<D>> MomentumTerms<D> for Option<&T> {
         }
     }
     #[inline(always)]
+    fn pair_both(&self, si: &mut Vector<D>, sj: &mut Vector<D>, v: &PairView<D>, w: &PairView<D>) {
+        if let Some(t) = self {
+            t.pair_both(si, sj, v, w)
+        }
+    }
+    #[inline(always)]
     fn finish(&self, s: Vector<D>, c: &mut Channels<D>) {
         if let Some(t) = self {
             t.finish(s, c)
@@ -244,6 +284,10 @@ macro_rules! tuple_terms {
                 $(self.$k.pair(&mut s.$k, v);)+
             }
             #[inline(always)]
+            fn pair_both(&self, si: &mut Self::Sums, sj: &mut Self::Sums, v: &PairView<D>, w: &PairView<D>) {
+                $(self.$k.pair_both(&mut si.$k, &mut sj.$k, v, w);)+
+            }
+            #[inline(always)]
             fn finish(&self, s: Self::Sums, si: &Packed<D>, r: &mut ContinuityRate<D>) {
                 $(self.$k.finish(s.$k, si, r);)+
             }
@@ -261,6 +305,10 @@ macro_rules! tuple_terms {
             #[inline(always)]
             fn dry_pair(&self, s: &mut Self::Sums, v: &PairView<D>, c: &mut Channels<D>) {
                 $(self.$k.dry_pair(&mut s.$k, v, c);)+
+            }
+            #[inline(always)]
+            fn pair_both(&self, si: &mut Self::Sums, sj: &mut Self::Sums, v: &PairView<D>, w: &PairView<D>) {
+                $(self.$k.pair_both(&mut si.$k, &mut sj.$k, v, w);)+
             }
             #[inline(always)]
             fn finish(&self, s: Self::Sums, c: &mut Channels<D>) {

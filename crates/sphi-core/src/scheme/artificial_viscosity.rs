@@ -37,4 +37,19 @@ impl<const D: usize> MomentumTerm<D> for ArtificialViscosity {
         let pi = -self.alpha * self.c * mu / (0.5 * (si.rho + sj.rho));
         -q.gw * (sj.mass * pi)
     }
+    /// Π_ij is pair-symmetric (u_ji·r_ji = u_ij·r_ij, ρ_j + ρ_i = ρ_i + ρ_j): its two
+    /// divisions once for both sides (each side's product as [`Self::pair`] takes it).
+    #[inline(always)]
+    fn pair_both(&self, v: &PairView<D>, w: &PairView<D>) -> (Vector<D>, Vector<D>) {
+        let (si, sj, q) = (v.si, v.sj, v.q);
+        let vr = (si.vel - sj.vel).dot(&q.dx);
+        if !(vr < 0.0 || self.all_pairs) {
+            let z = Vector::<D>::zeros();
+            return (z, z);
+        }
+        let h = self.h;
+        let mu = h * vr / (q.r * q.r + 0.01 * h * h);
+        let pi = -self.alpha * self.c * mu / (0.5 * (si.rho + sj.rho));
+        (-q.gw * (sj.mass * pi), -w.q.gw * (si.mass * pi))
+    }
 }

@@ -32,6 +32,19 @@ pub struct DensityDiffusion<const D: usize> {
 }
 
 impl<const D: usize> DensityDiffusion<D> {
+    /// The pair's ψ_ij: 2(ρ_j − ρ_i) of the departure, with the gradients' part.
+    #[inline(always)]
+    fn psi(&self, v: &PairView<D>) -> f64 {
+        // r_ji·∇_i w_ij / r² = −(dw/dr)/r
+        let mut psi = 2.0 * self.departure(v.si.rho, v.sj.rho, &v.q.dx);
+        if self.gradients {
+            // − (⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·(r_j − r_i), r_j − r_i = −r_ij
+            let g = v.nb.density_gradient;
+            psi += (g[v.i] + g[v.j]).dot(&v.q.dx);
+        }
+        psi
+    }
+
     /// ρ_j − ρ_i of the departure from the hydrostatic state (ρ^H_i − ρ^H_j = ρ0 g·r_ij/c²
     /// when the term takes it), r_ij = `dx`.
     #[inline(always)]
@@ -51,14 +64,14 @@ impl<const D: usize> ContinuityTerm<D> for DensityDiffusion<D> {
         if v.sj.kind.is_boundary() {
             return;
         }
-        // r_ji·∇_i w_ij / r² = −(dw/dr)/r
-        let mut psi = 2.0 * self.departure(v.si.rho, v.sj.rho, &v.q.dx);
-        if self.gradients {
-            // − (⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·(r_j − r_i), r_j − r_i = −r_ij
-            let g = v.nb.density_gradient;
-            psi += (g[v.i] + g[v.j]).dot(&v.q.dx);
-        }
-        *s += psi * -v.q.dw_r * v.q.vol;
+        *s += self.psi(v) * -v.q.dw_r * v.q.vol;
+    }
+    /// ψ_ji = −ψ_ij exactly (each of its differences and r_ij changes sign): once for both.
+    #[inline(always)]
+    fn pair_both(&self, si: &mut f64, sj: &mut f64, v: &PairView<D>, w: &PairView<D>) {
+        let t = self.psi(v) * -v.q.dw_r;
+        *si += t * v.q.vol;
+        *sj += -t * w.q.vol;
     }
     #[inline(always)]
     fn finish(&self, s: f64, _si: &Packed<D>, r: &mut ContinuityRate<D>) {

@@ -39,6 +39,9 @@ pub struct VelocityDivergence {
     /// sum ∇u in the pass: the scheme reads it (σ, shifting); otherwise only diagnostics
     /// do, and [`crate::world::World::velocity_gradients`] sums it on demand
     pub gradient: bool,
+    /// a fluid neighbour's velocity in (5.21) is u_j: `Divergence::Defiltered`, or ũ_j = u_j
+    /// without the FIT (then u_i − u_j is the pair's, and (5.21)'s pair term symmetric)
+    pub fluid_velocity: bool,
 }
 
 /// The sums of (5.21) and of ∇u (and, corrected, the divergence's tensor and the moment).
@@ -82,6 +85,21 @@ impl<const D: usize> ContinuityTerm<D> for VelocityDivergence {
             s.moment += q.dx * gc.transpose();
             s.walls |= sj.kind.is_boundary();
         }
+    }
+    /// With u_j for a fluid neighbour and neither ∇u nor the correction summed, the pair's
+    /// (u_i − u_j)·∇φ_ij is j's (u_j − u_i)·∇φ_ji (the two negations are exact): once for
+    /// both sides.
+    #[inline(always)]
+    fn pair_both(&self, si: &mut Self::Sums, sj: &mut Self::Sums, v: &PairView<D>, w: &PairView<D>) {
+        if !self.fluid_velocity || self.gradient || self.correction {
+            self.pair(si, v);
+            self.pair(sj, w);
+            return;
+        }
+        let (a, b, q) = (v.si, v.sj, v.q);
+        let d = (a.vel - b.vel).dot(&q.gphi);
+        si.div += b.rho_s * d * q.vol;
+        sj.div += a.rho_s * d * w.q.vol;
     }
     /// D(u|φ), ∇u, dρ/dt = −ρ D(u|φ) (5.29), and −D(u|φ) as the start of (5.30)'s
     /// right-hand side.

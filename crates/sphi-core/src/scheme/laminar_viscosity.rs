@@ -115,6 +115,12 @@ impl<const D: usize> MomentumTerms<D> for Option<&LaminarViscosity> {
     #[inline(always)]
     fn dry_pair(&self, _s: &mut Self::Sums, _v: &PairView<D>, _c: &mut Channels<D>) {}
     #[inline(always)]
+    fn pair_both(&self, si: &mut Self::Sums, sj: &mut Self::Sums, v: &PairView<D>, w: &PairView<D>) {
+        let mut c = Channels::default();
+        self.pair(si, v, &mut c);
+        self.pair(sj, w, &mut c);
+    }
+    #[inline(always)]
     fn finish(&self, s: Self::Sums, c: &mut Channels<D>) {
         if let Some(t) = self {
             // a particle with (nearly) no neighbours keeps the raw sum

@@ -105,7 +105,7 @@ impl<const D: usize> Scheme<D> {
             c,
             closure,
             fit: s.fit,
-            divergence: VelocityDivergence { neighbour: s.divergence, correction: s.gradient_correction, full_support: s.gradient_correction_support, free_surface: s.gradient_correction_free_surface, wall: s.wall_divergence, gradient: s.shifting > 0.0 || viscous },
+            divergence: VelocityDivergence { neighbour: s.divergence, correction: s.gradient_correction, full_support: s.gradient_correction_support, free_surface: s.gradient_correction_free_surface, wall: s.wall_divergence, gradient: s.shifting > 0.0 || viscous, fluid_velocity: s.divergence == crate::case::Divergence::Defiltered || !s.fit },
             density_diffusion: (pr.delta > 0.0).then_some(DensityDiffusion { delta: pr.delta, h, c, inv_c2: 1.0 / (c * c), hydro, gravity, gradients: pr.delta_gradients }),
             pressure_diffusion: (pr.model == PressureModel::Equation && pr.diffusion && ph.alpha > 0.0)
                 .then_some(PressureDiffusion { alpha: ph.alpha, heat_ratio: ph.heat_capacity_ratio, closure, hydro, gravity }),

@@ -43,4 +43,14 @@ impl<const D: usize> MomentumTerm<D> for PressureGradient {
             -(q.gphi * ((a + b) * q.vol))
         }
     }
+    /// Uncorrected, j's a + b is i's b + a: once for both sides.
+    #[inline(always)]
+    fn pair_both(&self, v: &PairView<D>, w: &PairView<D>) -> (Vector<D>, Vector<D>) {
+        if self.corrected {
+            return (self.pair(v), self.pair(w));
+        }
+        let (si, sj, q) = (v.si, v.sj, v.q);
+        let ab = si.p_rho * sj.rho_s + sj.p_rho * si.rho_s;
+        (-(q.gphi * (ab * q.vol)), -(w.q.gphi * (ab * w.q.vol)))
+    }
 }

@@ -64,6 +64,8 @@ struct Workspaces<const D: usize> {
     near_surface: Vec<bool>,
     guards: GuardWork<D>,
     reorder: Reorder<D>,
+    /// the DIT pair loop's block buffers
+    pairs: dit::PairBuffers,
 }
 
 /// The simulation: a run's state, its model, the neighbour search and the passes' workspaces.
@@ -96,6 +98,9 @@ pub struct World<const D: usize> {
     /// the neighbour lists' skin, a fraction of the support radius (`sph.neighbour_skin`;
     /// 0 = search at every evaluation)
     pub neighbour_skin: f64,
+    /// particles per block of the DIT's pair loop ([`dit::run`]; the results do not depend on
+    /// it, 1 is the gather: test `the_pair_loop_s_blocks_leave_every_rate_bit_for_bit`)
+    pub pair_block: usize,
     /// where the time goes
     pub times: PhaseTimes,
     search: Box<dyn NeighbourSearch<D>>,
@@ -128,6 +133,7 @@ impl<const D: usize> World<D> {
             eval_time: 0.0,
             reorder_every: 0,
             neighbour_skin: 0.0,
+            pair_block: dit::BLOCK,
             times: PhaseTimes::default(),
             search,
             skin: Skin::default(),
@@ -178,7 +184,7 @@ impl<const D: usize> World<D> {
         if self.work.packed.len() == n && self.neighbours.lists.len() == n {
             let div = crate::scheme::VelocityDivergence { gradient: true, ..self.scheme.divergence };
             let nb = Neighbourhood { normal: &self.state.particles.normal, ..Neighbourhood::EMPTY };
-            dit::run(&Continuity(&div), &self.pair_kernel(), &nb, &self.neighbours, out.par_iter_mut());
+            dit::run(&Continuity(&div), &self.pair_kernel(), &nb, &self.neighbours, self.pair_block, &self.work.pairs, out.par_iter_mut());
         }
         out.into_iter().map(|r| r.grad_u).collect()
     }
@@ -193,7 +199,7 @@ impl<const D: usize> World<D> {
     /// (they do not grow with the particles).
     pub fn memory_bytes(&self) -> usize {
         let w = &self.work;
-        let work = bytes_of(&w.vol) + bytes_of(&w.packed) + w.wall.memory_bytes() + bytes_of(&w.sigma_wall) + bytes_of(&w.correction) + bytes_of(&w.viscous_offset) + bytes_of(&w.density_gradient) + w.shifts.memory_bytes() + bytes_of(&w.surface) + bytes_of(&w.near_surface) + w.guards.memory_bytes() + w.reorder.memory_bytes();
+        let work = bytes_of(&w.vol) + bytes_of(&w.packed) + w.wall.memory_bytes() + bytes_of(&w.sigma_wall) + bytes_of(&w.correction) + bytes_of(&w.viscous_offset) + bytes_of(&w.density_gradient) + w.shifts.memory_bytes() + bytes_of(&w.surface) + bytes_of(&w.near_surface) + w.guards.memory_bytes() + w.reorder.memory_bytes() + w.pairs.memory_bytes();
         self.state.particles.memory_bytes()
             + self.rates.memory_bytes()
             + self.integrator.memory_bytes()
@@ -218,7 +224,7 @@ impl<const D: usize> World<D> {
         let n = self.state.particles.len();
         self.rates.resize(n);
         let radius = self.radius();
-        let (scheme, h) = (&self.scheme, self.scheme.h);
+        let (scheme, h, block) = (&self.scheme, self.scheme.h, self.pair_block);
         let pt = &mut self.state.particles;
         if !scheme.closure.evolves_pressure() {
             let (closure, kind, rho) = (&scheme.closure, &pt.kind, &pt.rho);
@@ -267,9 +273,9 @@ impl<const D: usize> World<D> {
             }
         }
         match (defilter, antuono) {
-            (Some(a), Some(b)) => dit::run(&Fused(a, b), &kernel, empty, nl, w.viscous_offset.par_iter_mut().zip(w.density_gradient.par_iter_mut())),
-            (Some(a), None) => dit::run(&a, &kernel, empty, nl, w.viscous_offset.par_iter_mut()),
-            (None, Some(b)) => dit::run(&b, &kernel, empty, nl, w.density_gradient.par_iter_mut()),
+            (Some(a), Some(b)) => dit::run(&Fused(a, b), &kernel, empty, nl, block, &w.pairs, w.viscous_offset.par_iter_mut().zip(w.density_gradient.par_iter_mut())),
+            (Some(a), None) => dit::run(&a, &kernel, empty, nl, block, &w.pairs, w.viscous_offset.par_iter_mut()),
+            (None, Some(b)) => dit::run(&b, &kernel, empty, nl, block, &w.pairs, w.density_gradient.par_iter_mut()),
             (None, None) => {}
         }
         let viscous_offset: &[crate::particles::Vector<D>] = if offsets { &w.viscous_offset } else { &[] };
@@ -281,15 +287,15 @@ impl<const D: usize> World<D> {
             // σ ≡ 0: pass B reads nothing pass A writes, one loop over the pairs for both
             let nb = Neighbourhood { normal: &pt.normal, continuity: &[], correction, viscous_offset, density_gradient };
             let pass = Fused(Continuity(scheme.continuity_terms()), momentum);
-            dit::run(&pass, &kernel, &nb, nl, rates.continuity.par_iter_mut().zip(rates.momentum.par_iter_mut()));
+            dit::run(&pass, &kernel, &nb, nl, block, &w.pairs, rates.continuity.par_iter_mut().zip(rates.momentum.par_iter_mut()));
             t4 = Instant::now();
         } else {
             let nb = Neighbourhood { normal: &pt.normal, continuity: &[], correction, viscous_offset, density_gradient };
-            dit::run(&Continuity(scheme.continuity_terms()), &kernel, &nb, nl, rates.continuity.par_iter_mut());
+            dit::run(&Continuity(scheme.continuity_terms()), &kernel, &nb, nl, block, &w.pairs, rates.continuity.par_iter_mut());
             boundary::stress::continue_into_walls(pt, nl, per, table, h, &mut rates.continuity, &mut w.sigma_wall);
             t4 = Instant::now();
             let nb = Neighbourhood { normal: &pt.normal, continuity: &rates.continuity, correction, viscous_offset, density_gradient };
-            dit::run(&momentum, &kernel, &nb, nl, rates.momentum.par_iter_mut());
+            dit::run(&momentum, &kernel, &nb, nl, block, &w.pairs, rates.momentum.par_iter_mut());
         }
         let t5 = Instant::now();
         let tm = &mut self.times;
