@@ -91,6 +91,16 @@ impl<const D: usize> Periodicity<D> {
         }
         d
     }
+    /// [`Self::displacement`] if `wrap` (the box has a periodic axis: [`Self::is_periodic`],
+    /// tested once per pass), else r_a − r_b: the same values, without a test per axis and pair.
+    #[inline(always)]
+    pub fn displacement_if(&self, wrap: bool, a: &Vector<D>, b: &Vector<D>) -> Vector<D> {
+        if wrap {
+            self.displacement(a, b)
+        } else {
+            a - b
+        }
+    }
     /// Wrap a position into the box.
     pub fn wrap(&self, x: &mut Vector<D>) {
         for (k, p) in self.period.iter().enumerate() {

@@ -21,6 +21,9 @@ use rayon::prelude::*;
 /// `vols` are the particles' dΩ = m/ρ.
 pub fn smooth<const D: usize>(p: &mut Particles<D>, vols: &[f64], nl: &NeighbourList, per: &Periodicity<D>, table: &KernelTable, h: f64, fit: bool) {
     let inv_h = 1.0 / h;
+    // without a periodic axis the displacement is r_i − r_j: one test here, not one per
+    // axis and pair (the same values)
+    let wrap = per.is_periodic();
     let inv_hd = 1.0 / h.powi(D as i32);
     let w0 = table.eval(0.0).w * inv_hd;
     let (pos, vel, rho, pr, mass, kind, dry) = (&p.pos, &p.vel, &p.rho, &p.p, &p.mass, &p.kind, &p.dry);
@@ -47,7 +50,7 @@ pub fn smooth<const D: usize>(p: &mut Particles<D>, vols: &[f64], nl: &Neighbour
                 if dry[j] {
                     continue; // a dry boundary particle
                 }
-                let dx = per.displacement(&pos[i], &pos[j]);
+                let dx = per.displacement_if(wrap, &pos[i], &pos[j]);
                 let r = dx.norm();
                 let w = table.eval(r * inv_h).w * inv_hd;
                 let vol = vols[j];

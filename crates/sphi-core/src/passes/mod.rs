@@ -217,7 +217,7 @@ impl<'a, const D: usize> PairKernel<'a, D> {
     #[inline(always)]
     pub fn pair(&self, i: usize, j: usize) -> Pair<D> {
         let (si, sj) = (&self.side[i], &self.side[j]);
-        let dx = if self.wrap { self.per.displacement(&si.pos, &sj.pos) } else { si.pos - sj.pos };
+        let dx = self.per.displacement_if(self.wrap, &si.pos, &sj.pos);
         let r = dx.norm();
         let re = pair_distance(r, self.h);
         let s = self.inv_hd1 / re;
@@ -241,7 +241,7 @@ impl<'a, const D: usize> PairKernel<'a, D> {
     #[inline(always)]
     pub fn mirror(&self, q: &Pair<D>, i: usize, j: usize) -> Pair<D> {
         let (si, sj) = (&self.side[i], &self.side[j]);
-        let dx = if self.wrap { self.per.displacement(&sj.pos, &si.pos) } else { sj.pos - si.pos };
+        let dx = self.per.displacement_if(self.wrap, &sj.pos, &si.pos);
         if self.phi_is_w {
             let gw = dx * q.dw_r;
             return Pair { dx, gphi: gw, gw, vol: si.vol, ..*q };

@@ -43,6 +43,9 @@ impl<const D: usize> Default for SurfacePoint<D> {
 /// is not a free surface). `h` is the smoothing length.
 pub fn detect<const D: usize>(p: &Particles<D>, nl: &NeighbourList, per: &Periodicity<D>, table: &KernelTable, h: f64, out: &mut Vec<SurfacePoint<D>>) {
     let inv_hd1 = 1.0 / h.powi(D as i32 + 1);
+    // without a periodic axis the displacement is r_i − r_j: one test here, not one per
+    // axis and pair (the same values)
+    let wrap = per.is_periodic();
     out.resize(p.len(), SurfacePoint::default());
     out.par_iter_mut().enumerate().for_each(|(i, s)| {
         *s = SurfacePoint::default();
@@ -56,7 +59,7 @@ pub fn detect<const D: usize>(p: &Particles<D>, nl: &NeighbourList, per: &Period
             if p.dry[j] {
                 continue;
             }
-            let dx = per.displacement(&p.pos[i], &p.pos[j]);
+            let dx = per.displacement_if(wrap, &p.pos[i], &p.pos[j]);
             let r = dx.norm();
             if r <= 0.0 {
                 continue;
@@ -78,12 +81,13 @@ pub fn detect<const D: usize>(p: &Particles<D>, nl: &NeighbourList, per: &Period
 /// True if no neighbour of `i` lies in its umbrella along `n` (module comment).
 fn umbrella_is_empty<const D: usize>(p: &Particles<D>, nl: &NeighbourList, per: &Periodicity<D>, i: usize, n: &Vector<D>, h: f64) -> bool {
     let (r_cone2, h2) = (2.0 * h * h, h * h);
+    let wrap = per.is_periodic();
     !nl.of(i).iter().any(|&j| {
         let j = j as usize;
         if p.dry[j] {
             return false;
         }
-        let x = per.displacement(&p.pos[j], &p.pos[i]); // r_j − r_i
+        let x = per.displacement_if(wrap, &p.pos[j], &p.pos[i]); // r_j − r_i
         let r2 = x.norm_squared();
         if r2 < r_cone2 {
             // within 45° of n: the normal part exceeds the tangential part

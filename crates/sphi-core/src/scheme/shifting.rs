@@ -105,6 +105,9 @@ impl Shifting {
         let surf: &[SurfacePoint<D>] = if self.delta_plus { surface } else { &[] };
         let h = self.h;
         let inv_hd1 = 1.0 / h.powi(D as i32 + 1);
+        // without a periodic axis the displacement is r_i − r_j: one test here, not one per
+        // axis and pair (the same values)
+        let wrap = per.is_periodic();
         let inv_hd = 1.0 / h.powi(D as i32);
         let w0 = table.eval(0.0).w * inv_hd;
         let pt = &*p;
@@ -135,7 +138,7 @@ impl Shifting {
                 if pt.dry[j] {
                     continue;
                 }
-                let dx = per.displacement(&pt.pos[i], &pt.pos[j]);
+                let dx = per.displacement_if(wrap, &pt.pos[i], &pt.pos[j]);
                 let r = dx.norm();
                 if r <= 0.0 {
                     continue;
