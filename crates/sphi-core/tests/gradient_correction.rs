@@ -118,7 +118,7 @@ fn the_free_surface_and_its_support_are_left_uncorrected() {
     let (raw, corrected) = (disordered(1, true, false), disordered_with(1, true, true, true));
     let p = &corrected.state.particles;
     let mut surface = Vec::new();
-    sphi_core::scheme::free_surface::detect(p, &corrected.neighbours, &corrected.periodic, &corrected.table, corrected.scheme.h, &mut surface);
+    sphi_core::scheme::free_surface::detect(p, &corrected.neighbours, &corrected.periodic, &corrected.table, corrected.scheme.h, sphi_core::passes::pair_loop::BLOCK, &Default::default(), &mut surface);
     let near = |i: usize| surface[i].surface || corrected.neighbours.of(i).iter().any(|&j| surface[j as usize].surface);
     let (mut edge, mut middle) = (0, 0);
     for i in 0..p.len() {

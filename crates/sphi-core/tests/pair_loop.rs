@@ -4,7 +4,8 @@
 //! in its list's order) and the number of threads, for every kind of pass the shipped
 //! methods run (fused, pass A and B apart, the pre-passes of the density gradients and the
 //! de-filtered viscous term, walls, a paddle, periodic axes, the FIT's φ_1 with either
-//! surface-fallback pair rule).
+//! surface-fallback pair rule). The particle shift and δ+'s free-surface detection run the
+//! same loop (`passes::pair_loop::run`) and must keep the gather's state the same way.
 
 use sphi_core::case::Case;
 use sphi_core::world::World;
@@ -55,5 +56,43 @@ fn the_pair_loop_s_blocks_leave_every_rate_bit_for_bit() {
         }
         // the evaluation is not trivial: some particle accelerates, some density changes
         assert!(w.rates.momentum.iter().any(|r| r.acc.norm() > 0.0) && w.rates.continuity.iter().any(|r| r.drho != 0.0), "{file} {set:?}");
+    }
+}
+
+/// The state after `steps` steps with the pair loop's blocks of `block` on `threads` threads.
+fn state_after(file: &str, set: &[&str], steps: usize, block: usize, threads: usize) -> String {
+    let mut w = world(file, set);
+    w.pair_block = block;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    pool.install(|| {
+        for _ in 0..steps {
+            w.step().unwrap_or_else(|e| panic!("{file} {set:?}: {e}"));
+        }
+    });
+    format!("{:?}", w.particles())
+}
+
+#[test]
+fn the_shift_and_the_free_surface_detection_keep_the_gather_s_state_bit_for_bit() {
+    let runs: &[(&str, &[&str])] = &[
+        // shifting at the fluid's largest |u| on periodic axes, with the Taylor steps
+        ("taylor_green.toml", &["particles.spacing=0.05"]),
+        // δ+: the free surface and its vicinity, walls, the shift at each particle's |u|
+        ("dambreak.toml", &["particles.spacing=0.04", "sph.scheme=sph-i"]),
+        // δ+ with the volume relaxation on a periodic axis, a bed
+        ("periodic_wave.toml", &["particles.spacing=0.05"]),
+    ];
+    for (file, set) in runs {
+        let gather = state_after(file, set, 10, 1, 1);
+        for (block, threads) in [(3, 1), (64, 2), (sphi_core::passes::pair_loop::BLOCK, 2)] {
+            assert!(state_after(file, set, 10, block, threads) == gather, "{file} {set:?}: blocks of {block}, {threads} threads differ from the gather");
+        }
+        // the shift moved the particles: without it the state differs
+        let mut unshifted = set.to_vec();
+        unshifted.push("sph.shifting=0");
+        if file.starts_with("periodic_wave") {
+            unshifted.push("sph.shifting_volume_relaxation=0"); // a δ+ key: needs the shift
+        }
+        assert!(state_after(file, &unshifted, 10, 1, 1) != gather, "{file} {set:?}: the shift did nothing");
     }
 }

@@ -7,17 +7,13 @@
 //! each pair of fluid particles is evaluated once for both sides, which keeps that order
 //! ([`run`]; docs/BENCHMARKS.md, "Each pair once").
 
+use super::pair_loop::{self, partner, PairSums, Partner};
 use super::rates::{ContinuityRate, MomentumRate};
 use super::terms::{Channels, ContinuityTerms, MomentumTerms, Neighbourhood, PairView};
 use super::{Packed, Pair, PairKernel};
 use crate::neighbours::NeighbourList;
 use crate::particles::{Kind, Vector};
 use rayon::prelude::*;
-use std::any::{Any, TypeId};
-use std::sync::Mutex;
-
-/// Neighbours whose pair kernels are evaluated together ([`run`]).
-const CHUNK: usize = 16;
 
 /// A neighbour loop's work for one particle i: sums started, fed every pair, finished into
 /// the particle's output record(s).
@@ -181,22 +177,13 @@ impl<const D: usize, A: Pass<D>, B: Pass<D>> Pass<D> for Fused<A, B> {
     }
 }
 
-/// Particles per block of [`run`] by default (the results do not depend on it).
-pub const BLOCK: usize = 4096;
+pub use super::pair_loop::{PairBuffers, BLOCK};
 
 /// Run a pass over every particle into `outs`, one output per particle, each particle's sums
 /// in its neighbour list's order: the gather's bits, whatever the number of threads and the
-/// block's length (the lists must be symmetric, as a search's are).
-///
-/// Each pair of fluid particles in one block of `block` indices is evaluated once, for both
-/// sides (`Pass::pair_both`). That keeps the gather's order of every sum: the lists are
-/// sorted, so particle i's sum takes j < i before j > i, ascending; the block's particles are
-/// taken in ascending order, so the contributions of its particles below i reach i's sum in
-/// ascending order before i adds its own pairs above it. What comes from below the block (its
-/// particles' pairs with lower blocks, fluid or wall) is summed first, from i's side, when i's
-/// sums are started; pairs that reach above the block are i's side only, as they are the
-/// upper block's from below. A boundary particle has no sums: its pairs with the fluid above
-/// it are added to theirs when its turn comes, from their side.
+/// block's length (the lists must be symmetric, as a search's are). Each pair of fluid
+/// particles in one block of `block` indices is evaluated once, for both sides
+/// (`Pass::pair_both`, the j side from [`PairKernel::mirror`]): [`pair_loop::run`].
 pub fn run<'o, const D: usize, P: Pass<D>>(
     pass: &P,
     kernel: &PairKernel<D>,
@@ -206,150 +193,72 @@ pub fn run<'o, const D: usize, P: Pass<D>>(
     buffers: &PairBuffers,
     outs: impl IndexedParallelIterator<Item = P::Out<'o>>,
 ) {
-    let side = kernel.side;
-    let n = side.len();
-    let block = block.max(1);
-    // i's sum of a pair as the gather takes it
-    let one = |s: &mut P::Sums, i: usize, j: usize, q: &Pair<D>| {
+    pair_loop::run(&Dit { pass, kernel, side: kernel.side, nb }, kernel.side.len(), nl, block, buffers, outs);
+}
+
+/// A pass over the packed fields as a [`PairSums`] loop.
+struct Dit<'a, 'k, P, const D: usize> {
+    pass: &'a P,
+    kernel: &'a PairKernel<'k, D>,
+    /// the kernel's packed fields
+    side: &'a [Packed<D>],
+    nb: &'a Neighbourhood<'a, D>,
+}
+
+impl<const D: usize> Default for Pair<D> {
+    fn default() -> Self {
+        Pair::ZERO
+    }
+}
+
+impl<const D: usize, P: Pass<D>> PairSums for Dit<'_, '_, P, D> {
+    type Pair = Pair<D>;
+    type Sums = P::Sums;
+    type Out<'o> = P::Out<'o>;
+    #[inline(always)]
+    fn has_sums(&self, i: usize) -> bool {
+        self.side[i].kind.is_fluid()
+    }
+    #[inline(always)]
+    fn partner(&self, j: usize) -> Partner {
+        let sj = &self.side[j];
+        partner(sj.kind, sj.dry)
+    }
+    #[inline(always)]
+    fn start(&self, i: usize) -> P::Sums {
+        self.pass.start(&self.side[i])
+    }
+    #[inline(always)]
+    fn pair(&self, i: usize, j: usize) -> Pair<D> {
+        self.kernel.pair(i, j)
+    }
+    #[inline(always)]
+    fn one(&self, s: &mut P::Sums, i: usize, j: usize, q: &Pair<D>) {
+        let side = self.side;
         if side[j].dry {
-            pass.dry_pair(s, &view(side, nb, i, j, q));
+            self.pass.dry_pair(s, &view(side, self.nb, i, j, q));
         } else {
-            pass.pair(s, &view(side, nb, i, j, q));
+            self.pass.pair(s, &view(side, self.nb, i, j, q));
         }
-    };
-    outs.enumerate()
-        .fold_chunks(
-            block,
-            || buffers.take::<P::Sums, D>(),
-            |mut b, (k, out)| {
-                if b.start == usize::MAX {
-                    b.start = k;
-                    b.sums.reserve(block.min(n - k));
-                }
-                let (b0, b1) = (b.start, (b.start + block).min(n));
-                let list = nl.of(k);
-                let upper = &list[list.partition_point(|&j| j as usize <= k)..];
-                let inside = upper.partition_point(|&j| (j as usize) < b1);
-                // start the sums of every particle up to the last one k reaches in the block
-                let reach = upper[..inside].last().map_or(k, |&j| j as usize);
-                while b0 + b.sums.len() <= reach {
-                    let m = b0 + b.sums.len();
-                    b.sums.push(pass.start(&side[m]));
-                    if side[m].kind.is_fluid() {
-                        let s = b.sums.last_mut().expect("just pushed");
-                        for &j in nl.of(m).iter().take_while(|&&j| (j as usize) < b0) {
-                            let j = j as usize;
-                            one(s, m, j, &kernel.pair(m, j));
-                        }
-                    }
-                }
-                let sk = &side[k];
-                if !sk.kind.is_fluid() {
-                    P::zero(out);
-                    for &j in &upper[..inside] {
-                        let j = j as usize;
-                        if side[j].kind.is_fluid() {
-                            one(&mut b.sums[j - b0], j, k, &kernel.pair(j, k));
-                        }
-                    }
-                    return b;
-                }
-                // k's sums and those above it, which its pairs reach
-                let (own, above) = b.sums.split_at_mut(k - b0 + 1);
-                let s = &mut own[k - b0];
-                // the pairs' kernel values a chunk at a time, then the terms over them: the
-                // square roots, divisions and table reads of one chunk overlap instead of each
-                // standing in the chain of the running sums (the same operations in the same
-                // order: the same bits)
-                for (c, chunk) in upper.chunks(CHUNK).enumerate() {
-                    for (q, &j) in b.pairs.iter_mut().zip(chunk) {
-                        *q = kernel.pair(k, j as usize);
-                    }
-                    for (t, (q, &j)) in b.pairs.iter().zip(chunk).enumerate() {
-                        let j = j as usize;
-                        let sj = &side[j];
-                        if c * CHUNK + t < inside && sj.kind.is_fluid() && !sj.dry {
-                            let m = kernel.mirror(q, k, j);
-                            pass.pair_both(s, &mut above[j - k - 1], &view(side, nb, k, j, q), &view(side, nb, j, k, &m));
-                        } else {
-                            one(s, k, j, q);
-                        }
-                    }
-                }
-                pass.finish(*s, sk, out);
-                b
-            },
-        )
-        .for_each(|b| buffers.give_back(b));
+    }
+    #[inline(always)]
+    fn both(&self, si: &mut P::Sums, sj: &mut P::Sums, i: usize, j: usize, q: &Pair<D>) {
+        let side = self.side;
+        let m = self.kernel.mirror(q, i, j);
+        self.pass.pair_both(si, sj, &view(side, self.nb, i, j, q), &view(side, self.nb, j, i, &m));
+    }
+    #[inline(always)]
+    fn finish(&self, s: P::Sums, i: usize, out: P::Out<'_>) {
+        self.pass.finish(s, &self.side[i], out)
+    }
+    #[inline(always)]
+    fn zero(&self, out: P::Out<'_>) {
+        P::zero(out)
+    }
 }
 
 /// The pair (i, j) as i sees it.
 #[inline(always)]
 fn view<'a, const D: usize>(side: &'a [Packed<D>], nb: &'a Neighbourhood<'a, D>, i: usize, j: usize, q: &'a Pair<D>) -> PairView<'a, D> {
     PairView { i, j, si: &side[i], sj: &side[j], q, nb }
-}
-
-/// One block's state in [`run`]: its first index, the sums of its particles started so far,
-/// and the buffer of a chunk's pair kernels.
-struct Block<S, const D: usize> {
-    start: usize,
-    sums: Vec<S>,
-    pairs: Vec<Pair<D>>,
-}
-
-/// The blocks' buffers of [`run`], kept from one evaluation to the next (no allocation in
-/// the time loop once warm), one pool per kind of sums (each pass has its own).
-#[derive(Default)]
-pub struct PairBuffers {
-    pools: Mutex<Vec<Pool>>,
-}
-
-/// The kept blocks of one kind of sums, with their heap bytes.
-struct Pool {
-    id: TypeId,
-    blocks: Vec<(Box<dyn Any + Send>, usize)>,
-}
-
-/// A copy starts with no kept buffers (they are a cache of capacity, not state).
-impl Clone for PairBuffers {
-    fn clone(&self) -> Self {
-        PairBuffers::default()
-    }
-}
-
-impl std::fmt::Debug for PairBuffers {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "PairBuffers({} bytes)", self.memory_bytes())
-    }
-}
-
-impl PairBuffers {
-    /// A block's buffers for sums of type `S`: a kept one, emptied, or a new one.
-    fn take<S: Send + 'static, const D: usize>(&self) -> Box<Block<S, D>> {
-        let id = TypeId::of::<Block<S, D>>();
-        let kept = self.pools.lock().ok().and_then(|mut p| p.iter_mut().find(|q| q.id == id).and_then(|q| q.blocks.pop()));
-        match kept.and_then(|(b, _)| b.downcast::<Block<S, D>>().ok()) {
-            Some(mut b) => {
-                b.start = usize::MAX;
-                b.sums.clear();
-                b
-            }
-            None => Box::new(Block { start: usize::MAX, sums: Vec::new(), pairs: vec![Pair::ZERO; CHUNK] }),
-        }
-    }
-    /// Keep a block's buffers for the next evaluation.
-    fn give_back<S: Send + 'static, const D: usize>(&self, b: Box<Block<S, D>>) {
-        let id = TypeId::of::<Block<S, D>>();
-        let bytes = std::mem::size_of::<Block<S, D>>() + b.sums.capacity() * std::mem::size_of::<S>() + b.pairs.capacity() * std::mem::size_of::<Pair<D>>();
-        if let Ok(mut p) = self.pools.lock() {
-            match p.iter_mut().find(|q| q.id == id) {
-                Some(q) => q.blocks.push((b, bytes)),
-                None => p.push(Pool { id, blocks: vec![(b, bytes)] }),
-            }
-        }
-    }
-    /// Heap bytes of the kept blocks.
-    pub fn memory_bytes(&self) -> usize {
-        self.pools.lock().map_or(0, |p| p.iter().flat_map(|q| q.blocks.iter().map(|b| b.1)).sum())
-    }
 }

@@ -7,6 +7,7 @@
 pub mod correction;
 pub mod dit;
 pub mod fit;
+pub mod pair_loop;
 pub mod rates;
 pub mod terms;
 pub mod viscous_defilter;

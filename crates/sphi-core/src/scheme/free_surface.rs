@@ -12,6 +12,7 @@
 use crate::filters::kernel_table::KernelTable;
 use crate::neighbours::{NeighbourList, Periodicity};
 use crate::particles::{Particles, Vector};
+use crate::passes::pair_loop::{self, PairBuffers, PairSums, Partner};
 use crate::passes::rates::Matrix;
 use rayon::prelude::*;
 
@@ -40,42 +41,105 @@ impl<const D: usize> Default for SurfacePoint<D> {
 
 /// Mark the free-surface fluid particles into `out` (one entry per particle; walls and
 /// other non-fluid particles are never at the surface but count as neighbours, so a wall
-/// is not a free surface). `h` is the smoothing length.
-pub fn detect<const D: usize>(p: &Particles<D>, nl: &NeighbourList, per: &Periodicity<D>, table: &KernelTable, h: f64, out: &mut Vec<SurfacePoint<D>>) {
-    let inv_hd1 = 1.0 / h.powi(D as i32 + 1);
+/// is not a free surface). `h` is the smoothing length; each pair of fluid particles in a
+/// block of `block` indices is evaluated once ([`pair_loop::run`]: the gather's bits).
+#[allow(clippy::too_many_arguments)]
+pub fn detect<const D: usize>(p: &Particles<D>, nl: &NeighbourList, per: &Periodicity<D>, table: &KernelTable, h: f64, block: usize, buffers: &PairBuffers, out: &mut Vec<SurfacePoint<D>>) {
+    out.resize(p.len(), SurfacePoint::default());
     // without a periodic axis the displacement is r_i − r_j: one test here, not one per
     // axis and pair (the same values)
-    let wrap = per.is_periodic();
-    out.resize(p.len(), SurfacePoint::default());
-    out.par_iter_mut().enumerate().for_each(|(i, s)| {
-        *s = SurfacePoint::default();
-        if !p.kind[i].is_fluid() {
+    let l = Detect { p, nl, per, table, h, inv_hd1: 1.0 / h.powi(D as i32 + 1), wrap: per.is_periodic() };
+    pair_loop::run(&l, p.len(), nl, block, buffers, out.par_iter_mut());
+}
+
+/// The detection's neighbour loop: M_i and Σ_j ∇_i w_ij dΩ_j.
+struct Detect<'a, const D: usize> {
+    p: &'a Particles<D>,
+    nl: &'a NeighbourList,
+    per: &'a Periodicity<D>,
+    table: &'a KernelTable,
+    h: f64,
+    inv_hd1: f64,
+    wrap: bool,
+}
+
+/// A pair's shared values: r_ij and (dw/dr)/r (0 for r = 0: the pair is left out).
+#[derive(Clone, Copy, Debug)]
+struct DetectPair<const D: usize> {
+    dx: Vector<D>,
+    dw_r: f64,
+    coincident: bool,
+}
+
+impl<const D: usize> Default for DetectPair<D> {
+    fn default() -> Self {
+        DetectPair { dx: Vector::<D>::zeros(), dw_r: 0.0, coincident: false }
+    }
+}
+
+impl<const D: usize> Detect<'_, D> {
+    /// One side: r_ij and ∇_i w_ij = r_ij (dw/dr)/r, with dΩ_j.
+    #[inline(always)]
+    fn add(&self, s: &mut (Matrix<D>, Vector<D>), dx: Vector<D>, dw_r: f64, j: usize) {
+        let gw = dx * dw_r;
+        let vol = self.p.mass[j] / self.p.rho[j];
+        s.0 -= dx * gw.transpose() * vol;
+        s.1 += gw * vol;
+    }
+}
+
+impl<const D: usize> PairSums for Detect<'_, D> {
+    type Pair = DetectPair<D>;
+    type Sums = (Matrix<D>, Vector<D>);
+    type Out<'o> = &'o mut SurfacePoint<D>;
+    #[inline(always)]
+    fn has_sums(&self, i: usize) -> bool {
+        self.p.kind[i].is_fluid()
+    }
+    #[inline(always)]
+    fn partner(&self, j: usize) -> Partner {
+        pair_loop::partner(self.p.kind[j], self.p.dry[j])
+    }
+    #[inline(always)]
+    fn start(&self, _i: usize) -> Self::Sums {
+        (Matrix::<D>::zeros(), Vector::<D>::zeros())
+    }
+    #[inline(always)]
+    fn pair(&self, i: usize, j: usize) -> DetectPair<D> {
+        let dx = self.per.displacement_if(self.wrap, &self.p.pos[i], &self.p.pos[j]);
+        let r = dx.norm();
+        if r <= 0.0 {
+            return DetectPair { dx, dw_r: 0.0, coincident: true };
+        }
+        DetectPair { dx, dw_r: self.table.eval(r / self.h).dw * self.inv_hd1 / r, coincident: false }
+    }
+    #[inline(always)]
+    fn one(&self, s: &mut Self::Sums, _i: usize, j: usize, q: &DetectPair<D>) {
+        if !self.p.dry[j] && !q.coincident {
+            self.add(s, q.dx, q.dw_r, j);
+        }
+    }
+    #[inline(always)]
+    fn both(&self, si: &mut Self::Sums, sj: &mut Self::Sums, i: usize, j: usize, q: &DetectPair<D>) {
+        if q.coincident {
             return;
         }
-        let mut m = Matrix::<D>::zeros();
-        let mut g = Vector::<D>::zeros();
-        for &j in nl.of(i) {
-            let j = j as usize;
-            if p.dry[j] {
-                continue;
-            }
-            let dx = per.displacement_if(wrap, &p.pos[i], &p.pos[j]);
-            let r = dx.norm();
-            if r <= 0.0 {
-                continue;
-            }
-            let gw = dx * (table.eval(r / h).dw * inv_hd1 / r);
-            let vol = p.mass[j] / p.rho[j];
-            m -= dx * gw.transpose() * vol;
-            g += gw * vol;
-        }
+        self.add(si, q.dx, q.dw_r, j);
+        // r_ji as r_j − r_i (the gather's bits), |r_ji| = |r_ij| and the kernel's value the same
+        self.add(sj, self.per.displacement_if(self.wrap, &self.p.pos[j], &self.p.pos[i]), q.dw_r, i);
+    }
+    fn finish(&self, (m, g): Self::Sums, i: usize, out: &mut SurfacePoint<D>) {
         let lambda = min_eigenvalue(&(0.5 * (m + m.transpose())));
         let nu = -m.try_inverse().map_or(g, |mi| mi * g);
         let len = nu.norm();
         let normal = if len > 0.0 && len.is_finite() { nu / len } else { Vector::<D>::zeros() };
-        let surface = lambda <= LAMBDA_SURFACE || (lambda <= LAMBDA_INTERIOR && (len == 0.0 || umbrella_is_empty(p, nl, per, i, &normal, h)));
-        *s = SurfacePoint { lambda, normal, surface };
-    });
+        let surface = lambda <= LAMBDA_SURFACE || (lambda <= LAMBDA_INTERIOR && (len == 0.0 || umbrella_is_empty(self.p, self.nl, self.per, i, &normal, self.h)));
+        *out = SurfacePoint { lambda, normal, surface };
+    }
+    #[inline(always)]
+    fn zero(&self, out: &mut SurfacePoint<D>) {
+        *out = SurfacePoint::default();
+    }
 }
 
 /// True if no neighbour of `i` lies in its umbrella along `n` (module comment).

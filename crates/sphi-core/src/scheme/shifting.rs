@@ -34,6 +34,7 @@ use crate::case::ShiftingVelocity;
 use crate::filters::kernel_table::KernelTable;
 use crate::neighbours::{NeighbourList, Periodicity};
 use crate::particles::{Particles, Vector};
+use crate::passes::pair_loop::{self, PairBuffers, PairSums, Partner};
 use crate::passes::rates::ContinuityRate;
 use rayon::prelude::*;
 
@@ -84,128 +85,52 @@ pub struct ShiftWork<const D: usize> {
     pub shifts: Vec<Shift<D>>,
     /// the free-surface detection (δ+-SPH only)
     pub surface: Vec<SurfacePoint<D>>,
+    /// the pair loop's block buffers
+    pub pairs: PairBuffers,
 }
 
 impl<const D: usize> ShiftWork<D> {
     /// Heap bytes.
     pub fn memory_bytes(&self) -> usize {
-        crate::particles::bytes_of(&self.shifts) + crate::particles::bytes_of(&self.surface)
+        crate::particles::bytes_of(&self.shifts) + crate::particles::bytes_of(&self.surface) + self.pairs.memory_bytes()
     }
 }
 
 impl Shifting {
     /// Shift the fluid particles after a step of length `dt`, with the ∇u of the last
-    /// evaluation (`rates`); `work` is the workspace.
+    /// evaluation (`rates`); `work` is the workspace. Each pair of fluid particles in a block
+    /// of `block` indices is evaluated once ([`pair_loop::run`]: the gather's bits).
     #[allow(clippy::too_many_arguments)]
-    pub fn shift<const D: usize>(&self, p: &mut Particles<D>, nl: &NeighbourList, per: &Periodicity<D>, table: &KernelTable, rates: &[ContinuityRate<D>], work: &mut ShiftWork<D>, dt: f64) {
-        let ShiftWork { shifts, surface } = work;
+    pub fn shift<const D: usize>(&self, p: &mut Particles<D>, nl: &NeighbourList, per: &Periodicity<D>, table: &KernelTable, rates: &[ContinuityRate<D>], work: &mut ShiftWork<D>, dt: f64, block: usize) {
+        let ShiftWork { shifts, surface, pairs } = work;
         if self.delta_plus {
-            free_surface::detect(p, nl, per, table, self.h, surface);
+            free_surface::detect(p, nl, per, table, self.h, block, pairs, surface);
         }
-        let surf: &[SurfacePoint<D>] = if self.delta_plus { surface } else { &[] };
         let h = self.h;
-        let inv_hd1 = 1.0 / h.powi(D as i32 + 1);
-        // without a periodic axis the displacement is r_i − r_j: one test here, not one per
-        // axis and pair (the same values)
-        let wrap = per.is_periodic();
-        let inv_hd = 1.0 / h.powi(D as i32);
-        let w0 = table.eval(0.0).w * inv_hd;
         let pt = &*p;
-        let w_dx = table.eval(self.dx / h).w;
-        let c_lattice = if self.volume_relaxation > 0.0 { table.lattice_completeness::<D>(h / self.dx) } else { 1.0 };
         let n = pt.len();
-        // the fluid's largest |u| (a maximum: the same in any order)
-        let umax = if self.velocity == ShiftingVelocity::Max { (0..n).filter(|&i| pt.kind[i].is_fluid()).map(|i| pt.vel[i].norm()).fold(0.0, f64::max) } else { 0.0 };
+        let inv_hd = 1.0 / h.powi(D as i32);
+        let l = ShiftLoop {
+            s: self,
+            p: pt,
+            per,
+            table,
+            rates,
+            surf: if self.delta_plus { surface } else { &[] },
+            inv_hd1: 1.0 / h.powi(D as i32 + 1),
+            inv_hd,
+            w0: table.eval(0.0).w * inv_hd,
+            w_dx: table.eval(self.dx / h).w,
+            c_lattice: if self.volume_relaxation > 0.0 { table.lattice_completeness::<D>(h / self.dx) } else { 1.0 },
+            // the fluid's largest |u| (a maximum: the same in any order)
+            umax: if self.velocity == ShiftingVelocity::Max { (0..n).filter(|&i| pt.kind[i].is_fluid()).map(|i| pt.vel[i].norm()).fold(0.0, f64::max) } else { 0.0 },
+            dt,
+            // without a periodic axis the displacement is r_i − r_j: one test here, not one
+            // per axis and pair (the same values)
+            wrap: per.is_periodic(),
+        };
         shifts.resize(n, Shift::default());
-        shifts.par_iter_mut().enumerate().for_each(|(i, s)| {
-            *s = Shift::default();
-            if !pt.kind[i].is_fluid() {
-                return;
-            }
-            // the completeness C_i = Σ_j w_ij dΩ_j (self included) at the positions being
-            // shifted, summed here with ∇C: the FIT's, when it runs, is of the last evaluation
-            let mut c = w0 * pt.mass[i] / pt.rho[i];
-            let mut grad_c = Vector::<D>::zeros();
-            let mut grad_p = Vector::<D>::zeros();
-            let mut grad_rho = Vector::<D>::zeros();
-            // δ+-SPH: the normals of the surface particles in the support, kernel-weighted
-            let mut n_near = Vector::<D>::zeros();
-            let mut near_surface = false;
-            // the largest |u| over the support (`ShiftingVelocity::Neighbours`)
-            let mut u_support = pt.vel[i].norm();
-            for &j in nl.of(i) {
-                let j = j as usize;
-                if pt.dry[j] {
-                    continue;
-                }
-                let dx = per.displacement_if(wrap, &pt.pos[i], &pt.pos[j]);
-                let r = dx.norm();
-                if r <= 0.0 {
-                    continue;
-                }
-                let kv = table.eval(r / h);
-                let gw = dx * (kv.dw * inv_hd1 / r);
-                let vol = pt.mass[j] / pt.rho[j];
-                c += kv.w * inv_hd * vol;
-                let tensile = 1.0 + 0.2 * (kv.w / w_dx).powi(4);
-                grad_c += gw * (tensile * vol);
-                grad_p += gw * ((pt.p[j] - pt.p[i]) * vol);
-                grad_rho += gw * ((pt.rho[j] - pt.rho[i]) * vol);
-                if self.velocity == ShiftingVelocity::Neighbours && pt.kind[j].is_fluid() {
-                    u_support = u_support.max(pt.vel[j].norm());
-                }
-                if self.delta_plus && surf[j].surface {
-                    n_near += surf[j].normal * kv.w;
-                    near_surface = true;
-                }
-            }
-            if c < 0.5 {
-                return; // splash: less than half a support
-            }
-            let u = match self.velocity {
-                ShiftingVelocity::Local => pt.vel[i].norm(),
-                ShiftingVelocity::Max => umax,
-                ShiftingVelocity::Neighbours => u_support,
-            };
-            let mut dr = -grad_c * (self.coefficient * h * u * dt);
-            if self.delta_plus {
-                // at the surface or near it: keep the part along the surface
-                let n = if surf[i].surface { surf[i].normal } else { n_near.try_normalize(0.0).unwrap_or(n_near) };
-                if surf[i].surface || near_surface {
-                    dr -= n * n.dot(&dr);
-                    if n == Vector::<D>::zeros() {
-                        dr = Vector::<D>::zeros(); // no normal (a lone particle, or normals that cancel)
-                    }
-                    // a truncated support of its own (λ ≤ 0.75, the umbrella not empty): along
-                    // its own normal too — at a tongue's tip the neighbours' normal is the top's
-                    // (up) and keeps the forward shift into the void ahead (docs/THEORY.md,
-                    // "Particle shifting")
-                    if !surf[i].surface && surf[i].lambda <= free_surface::LAMBDA_INTERIOR {
-                        let m = surf[i].normal;
-                        dr -= m * m.dot(&dr);
-                    }
-                }
-            } else if c < self.surface {
-                // keep the tangential part: the surface normal is along ∇C
-                let g2 = grad_c.norm_squared();
-                if g2 > 0.0 {
-                    dr -= grad_c * (dr.dot(&grad_c) / g2);
-                }
-            }
-            if self.delta_plus && (surf[i].surface || near_surface) {
-                // no Taylor step: ∇u, ∇p, ∇ρ from a truncated support are biased, and at a
-                // tongue's tip large (the dam break lost 17 particles to the density guard
-                // at Δx = 0.01 with it, none without: docs/THEORY.md, "Particle shifting")
-                *s = Shift { dr, ..Shift::default() };
-                return;
-            }
-            let mut drho = grad_rho.dot(&dr);
-            if self.delta_plus {
-                // a full support: the volume follows the space the particle occupies
-                drho += self.volume_relaxation * pt.rho[i] * (c / c_lattice - 1.0);
-            }
-            *s = Shift { dr, du: rates[i].grad_u * dr, dp: grad_p.dot(&dr), drho };
-        });
+        pair_loop::run(&l, n, nl, block, pairs, shifts.par_iter_mut());
         for (i, s) in shifts.iter().enumerate() {
             if !p.kind[i].is_fluid() {
                 continue;
@@ -222,5 +147,179 @@ impl Shifting {
             p.p_prev[i] += s.dp;
             p.rho_prev[i] += s.drho;
         }
+    }
+}
+
+/// The shift's neighbour loop: C_i, ∇C_i (with the tensile weight), ∇p_i, ∇ρ_i, and δ+'s
+/// normals of the surface particles in the support.
+struct ShiftLoop<'a, const D: usize> {
+    s: &'a Shifting,
+    p: &'a Particles<D>,
+    per: &'a Periodicity<D>,
+    table: &'a KernelTable,
+    rates: &'a [ContinuityRate<D>],
+    /// the free-surface detection (δ+ only; else empty)
+    surf: &'a [SurfacePoint<D>],
+    inv_hd1: f64,
+    inv_hd: f64,
+    /// w(0) h^−D: the particle's own term of C_i
+    w0: f64,
+    /// w(Δx): the tensile weight's reference
+    w_dx: f64,
+    c_lattice: f64,
+    umax: f64,
+    dt: f64,
+    wrap: bool,
+}
+
+/// A pair's shared values: r_ij, w_ij, (dw/dr)/r and the tensile weight (r = 0: left out).
+#[derive(Clone, Copy, Debug)]
+struct ShiftPair<const D: usize> {
+    dx: Vector<D>,
+    w: f64,
+    dw_r: f64,
+    tensile: f64,
+    coincident: bool,
+}
+
+impl<const D: usize> Default for ShiftPair<D> {
+    fn default() -> Self {
+        ShiftPair { dx: Vector::<D>::zeros(), w: 0.0, dw_r: 0.0, tensile: 0.0, coincident: false }
+    }
+}
+
+/// One particle's running sums of the shift.
+#[derive(Clone, Copy, Debug)]
+struct ShiftSums<const D: usize> {
+    /// the completeness C_i = Σ_j w_ij dΩ_j (self included) at the positions being shifted
+    c: f64,
+    grad_c: Vector<D>,
+    grad_p: Vector<D>,
+    grad_rho: Vector<D>,
+    /// δ+-SPH: the normals of the surface particles in the support, kernel-weighted
+    n_near: Vector<D>,
+    near_surface: bool,
+    /// the largest |u| over the support (`ShiftingVelocity::Neighbours`)
+    u_support: f64,
+}
+
+impl<const D: usize> ShiftLoop<'_, D> {
+    /// i's side of the pair (i, j): r_ij, and the shared w_ij, (dw/dr)/r and tensile weight.
+    #[inline(always)]
+    fn add(&self, s: &mut ShiftSums<D>, i: usize, j: usize, dx: Vector<D>, q: &ShiftPair<D>) {
+        let pt = self.p;
+        let gw = dx * q.dw_r;
+        let vol = pt.mass[j] / pt.rho[j];
+        s.c += q.w * self.inv_hd * vol;
+        s.grad_c += gw * (q.tensile * vol);
+        s.grad_p += gw * ((pt.p[j] - pt.p[i]) * vol);
+        s.grad_rho += gw * ((pt.rho[j] - pt.rho[i]) * vol);
+        if self.s.velocity == ShiftingVelocity::Neighbours && pt.kind[j].is_fluid() {
+            s.u_support = s.u_support.max(pt.vel[j].norm());
+        }
+        if self.s.delta_plus && self.surf[j].surface {
+            s.n_near += self.surf[j].normal * q.w;
+            s.near_surface = true;
+        }
+    }
+}
+
+impl<const D: usize> PairSums for ShiftLoop<'_, D> {
+    type Pair = ShiftPair<D>;
+    type Sums = ShiftSums<D>;
+    type Out<'o> = &'o mut Shift<D>;
+    #[inline(always)]
+    fn has_sums(&self, i: usize) -> bool {
+        self.p.kind[i].is_fluid()
+    }
+    #[inline(always)]
+    fn partner(&self, j: usize) -> Partner {
+        pair_loop::partner(self.p.kind[j], self.p.dry[j])
+    }
+    #[inline(always)]
+    fn start(&self, i: usize) -> ShiftSums<D> {
+        let z = Vector::<D>::zeros();
+        let pt = self.p;
+        ShiftSums { c: self.w0 * pt.mass[i] / pt.rho[i], grad_c: z, grad_p: z, grad_rho: z, n_near: z, near_surface: false, u_support: pt.vel[i].norm() }
+    }
+    #[inline(always)]
+    fn pair(&self, i: usize, j: usize) -> ShiftPair<D> {
+        let dx = self.per.displacement_if(self.wrap, &self.p.pos[i], &self.p.pos[j]);
+        let r = dx.norm();
+        if r <= 0.0 {
+            return ShiftPair { dx, coincident: true, ..ShiftPair::default() };
+        }
+        let kv = self.table.eval(r / self.s.h);
+        ShiftPair { dx, w: kv.w, dw_r: kv.dw * self.inv_hd1 / r, tensile: 1.0 + 0.2 * (kv.w / self.w_dx).powi(4), coincident: false }
+    }
+    #[inline(always)]
+    fn one(&self, s: &mut ShiftSums<D>, i: usize, j: usize, q: &ShiftPair<D>) {
+        if !self.p.dry[j] && !q.coincident {
+            self.add(s, i, j, q.dx, q);
+        }
+    }
+    #[inline(always)]
+    fn both(&self, si: &mut ShiftSums<D>, sj: &mut ShiftSums<D>, i: usize, j: usize, q: &ShiftPair<D>) {
+        if q.coincident {
+            return;
+        }
+        self.add(si, i, j, q.dx, q);
+        // r_ji as r_j − r_i (the gather's bits), |r_ji| = |r_ij| and the kernel's values the same
+        self.add(sj, j, i, self.per.displacement_if(self.wrap, &self.p.pos[j], &self.p.pos[i]), q);
+    }
+    fn finish(&self, s: ShiftSums<D>, i: usize, out: &mut Shift<D>) {
+        let (sh, pt, surf) = (self.s, self.p, self.surf);
+        let ShiftSums { c, grad_c, grad_p, grad_rho, n_near, near_surface, u_support } = s;
+        *out = Shift::default();
+        if c < 0.5 {
+            return; // splash: less than half a support
+        }
+        let u = match sh.velocity {
+            ShiftingVelocity::Local => pt.vel[i].norm(),
+            ShiftingVelocity::Max => self.umax,
+            ShiftingVelocity::Neighbours => u_support,
+        };
+        let mut dr = -grad_c * (sh.coefficient * sh.h * u * self.dt);
+        if sh.delta_plus {
+            // at the surface or near it: keep the part along the surface
+            let n = if surf[i].surface { surf[i].normal } else { n_near.try_normalize(0.0).unwrap_or(n_near) };
+            if surf[i].surface || near_surface {
+                dr -= n * n.dot(&dr);
+                if n == Vector::<D>::zeros() {
+                    dr = Vector::<D>::zeros(); // no normal (a lone particle, or normals that cancel)
+                }
+                // a truncated support of its own (λ ≤ 0.75, the umbrella not empty): along
+                // its own normal too — at a tongue's tip the neighbours' normal is the top's
+                // (up) and keeps the forward shift into the void ahead (docs/THEORY.md,
+                // "Particle shifting")
+                if !surf[i].surface && surf[i].lambda <= free_surface::LAMBDA_INTERIOR {
+                    let m = surf[i].normal;
+                    dr -= m * m.dot(&dr);
+                }
+            }
+        } else if c < sh.surface {
+            // keep the tangential part: the surface normal is along ∇C
+            let g2 = grad_c.norm_squared();
+            if g2 > 0.0 {
+                dr -= grad_c * (dr.dot(&grad_c) / g2);
+            }
+        }
+        if sh.delta_plus && (surf[i].surface || near_surface) {
+            // no Taylor step: ∇u, ∇p, ∇ρ from a truncated support are biased, and at a
+            // tongue's tip large (the dam break lost 17 particles to the density guard
+            // at Δx = 0.01 with it, none without: docs/THEORY.md, "Particle shifting")
+            *out = Shift { dr, ..Shift::default() };
+            return;
+        }
+        let mut drho = grad_rho.dot(&dr);
+        if sh.delta_plus {
+            // a full support: the volume follows the space the particle occupies
+            drho += sh.volume_relaxation * pt.rho[i] * (c / self.c_lattice - 1.0);
+        }
+        *out = Shift { dr, du: self.rates[i].grad_u * dr, dp: grad_p.dot(&dr), drho };
+    }
+    #[inline(always)]
+    fn zero(&self, out: &mut Shift<D>) {
+        *out = Shift::default();
     }
 }

@@ -246,7 +246,7 @@ impl<const D: usize> World<D> {
         let t2 = Instant::now();
         passes::fit::smooth(pt, &w.vol, nl, per, table, h, scheme.fit);
         if scheme.divergence.correction && scheme.divergence.free_surface {
-            crate::scheme::free_surface::detect(pt, nl, per, table, h, &mut w.surface);
+            crate::scheme::free_surface::detect(pt, nl, per, table, h, block, &w.pairs, &mut w.surface);
             let surf = &w.surface;
             w.near_surface.resize(n, false);
             w.near_surface.par_iter_mut().enumerate().for_each(|(i, near)| {
@@ -357,7 +357,7 @@ impl<const D: usize> World<D> {
             return Err(e);
         }
         if let Some(s) = &self.scheme.shifting {
-            s.shift(&mut self.state.particles, &self.neighbours, &self.periodic, &self.table, &self.rates.continuity, &mut self.work.shifts, dt);
+            s.shift(&mut self.state.particles, &self.neighbours, &self.periodic, &self.table, &self.rates.continuity, &mut self.work.shifts, dt, self.pair_block);
         }
         self.eval_time = self.state.clock.time;
         self.consistent_on_error(|w| {
