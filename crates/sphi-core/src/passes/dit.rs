@@ -193,15 +193,13 @@ pub fn run<'o, const D: usize, P: Pass<D>>(
     buffers: &PairBuffers,
     outs: impl IndexedParallelIterator<Item = P::Out<'o>>,
 ) {
-    pair_loop::run(&Dit { pass, kernel, side: kernel.side, nb }, kernel.side.len(), nl, block, buffers, outs);
+    pair_loop::run(&Dit { pass, kernel, nb }, kernel.side.len(), nl, block, buffers, outs);
 }
 
 /// A pass over the packed fields as a [`PairSums`] loop.
 struct Dit<'a, 'k, P, const D: usize> {
     pass: &'a P,
     kernel: &'a PairKernel<'k, D>,
-    /// the kernel's packed fields
-    side: &'a [Packed<D>],
     nb: &'a Neighbourhood<'a, D>,
 }
 
@@ -217,16 +215,16 @@ impl<const D: usize, P: Pass<D>> PairSums for Dit<'_, '_, P, D> {
     type Out<'o> = P::Out<'o>;
     #[inline(always)]
     fn has_sums(&self, i: usize) -> bool {
-        self.side[i].kind.is_fluid()
+        self.kernel.side[i].kind.is_fluid()
     }
     #[inline(always)]
     fn partner(&self, j: usize) -> Partner {
-        let sj = &self.side[j];
+        let sj = &self.kernel.side[j];
         partner(sj.kind, sj.dry)
     }
     #[inline(always)]
     fn start(&self, i: usize) -> P::Sums {
-        self.pass.start(&self.side[i])
+        self.pass.start(&self.kernel.side[i])
     }
     #[inline(always)]
     fn pair(&self, i: usize, j: usize) -> Pair<D> {
@@ -234,7 +232,7 @@ impl<const D: usize, P: Pass<D>> PairSums for Dit<'_, '_, P, D> {
     }
     #[inline(always)]
     fn one(&self, s: &mut P::Sums, i: usize, j: usize, q: &Pair<D>) {
-        let side = self.side;
+        let side = self.kernel.side;
         if side[j].dry {
             self.pass.dry_pair(s, &view(side, self.nb, i, j, q));
         } else {
@@ -243,13 +241,13 @@ impl<const D: usize, P: Pass<D>> PairSums for Dit<'_, '_, P, D> {
     }
     #[inline(always)]
     fn both(&self, si: &mut P::Sums, sj: &mut P::Sums, i: usize, j: usize, q: &Pair<D>) {
-        let side = self.side;
+        let side = self.kernel.side;
         let m = self.kernel.mirror(q, i, j);
         self.pass.pair_both(si, sj, &view(side, self.nb, i, j, q), &view(side, self.nb, j, i, &m));
     }
     #[inline(always)]
     fn finish(&self, s: P::Sums, i: usize, out: P::Out<'_>) {
-        self.pass.finish(s, &self.side[i], out)
+        self.pass.finish(s, &self.kernel.side[i], out)
     }
     #[inline(always)]
     fn zero(&self, out: P::Out<'_>) {
