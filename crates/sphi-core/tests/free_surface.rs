@@ -52,7 +52,7 @@ fn row(i: usize) -> usize {
 
 fn surface_of(w: &World<2>, h: f64) -> Vec<SurfacePoint<2>> {
     let mut out = Vec::new();
-    detect(&w.state.particles, &w.neighbours, &w.periodic, &w.table, h, &mut out);
+    detect(&w.state.particles, &w.neighbours, &w.periodic, &w.table, h, w.pair_block, &Default::default(), &mut out);
     out
 }
 
@@ -123,7 +123,7 @@ fn shifted(model: ShiftingFreeSurface) -> (f64, f64, f64) {
     for _ in 0..300 {
         w.evaluate();
         let rates = w.rates.continuity.clone();
-        s.shift(&mut w.state.particles, &w.neighbours, &w.periodic, &w.table, &rates, &mut work, dt);
+        s.shift(&mut w.state.particles, &w.neighbours, &w.periodic, &w.table, &rates, &mut work, dt, w.pair_block);
     }
     w.evaluate();
     let face = ((mean_y(&w, &top) - y0) + (yb0 - mean_y(&w, &bottom))) / (2.0 * DX);
@@ -162,7 +162,7 @@ fn volume_relaxation_brings_the_bulk_back_to_the_lattice_volumes() {
     // u = 0: nothing moves, only the volumes relax
     for _ in 0..3000 {
         let rates = w.rates.continuity.clone();
-        s.shift(&mut w.state.particles, &w.neighbours, &w.periodic, &w.table, &rates, &mut work, 1e-3);
+        s.shift(&mut w.state.particles, &w.neighbours, &w.periodic, &w.table, &rates, &mut work, 1e-3, w.pair_block);
     }
     let p = &w.state.particles;
     let inv_hd = 1.0 / (h * h);
@@ -219,7 +219,7 @@ fn neighbours_velocity_scale_shifts_a_stagnation_point_and_leaves_rest_alone() {
         let s = Shifting { coefficient: 2.0, surface: 0.95, delta_plus: true, velocity, volume_relaxation: 0.0, h, dx: DX };
         let mut p = w.state.particles.clone();
         let mut work = ShiftWork::default();
-        s.shift(&mut p, &w.neighbours, &w.periodic, &w.table, &rates, &mut work, 0.1 * h);
+        s.shift(&mut p, &w.neighbours, &w.periodic, &w.table, &rates, &mut work, 0.1 * h, w.pair_block);
         (0..p.len()).map(|i| w.periodic.displacement(&p.pos[i], &w.state.particles.pos[i]).norm()).collect::<Vec<f64>>()
     };
     let (local, nb, max) = (shift(ShiftingVelocity::Local), shift(ShiftingVelocity::Neighbours), shift(ShiftingVelocity::Max));

@@ -1,5 +1,5 @@
 //! Each pair once, in the gather's order: the neighbour loop of the DIT passes
-//! ([`super::dit::run`]), the δ+ free-surface detection and the particle shift
+//! ([`super::dit::run`]), the FIT ([`super::fit`]), the δ+ free-surface detection and the particle shift
 //! ([`crate::scheme::free_surface`], [`crate::scheme::shifting`]). A loop says what a pair
 //! shares between its two sides (the square root, the division, the table read) and what
 //! each side adds to its particle's sums ([`PairSums`]); [`run`] visits each pair of

@@ -244,7 +244,7 @@ impl<const D: usize> World<D> {
         w.vol.resize(n, 0.0);
         w.vol.par_iter_mut().enumerate().for_each(|(i, v)| *v = pt.mass[i] / pt.rho[i]);
         let t2 = Instant::now();
-        passes::fit::smooth(pt, &w.vol, nl, per, table, h, scheme.fit);
+        passes::fit::smooth(pt, &w.vol, nl, per, table, h, scheme.fit, block, &w.pairs);
         if scheme.divergence.correction && scheme.divergence.free_surface {
             crate::scheme::free_surface::detect(pt, nl, per, table, h, block, &w.pairs, &mut w.surface);
             let surf = &w.surface;
