@@ -7,7 +7,7 @@
 //! each pair of fluid particles is evaluated once for both sides, which keeps that order
 //! ([`run`]; docs/BENCHMARKS.md, "Each pair once").
 
-use super::pair_loop::{self, partner, PairSums, Partner};
+use super::pair_loop::{self, PairSums};
 use super::rates::{ContinuityRate, MomentumRate};
 use super::terms::{Channels, ContinuityTerms, MomentumTerms, Neighbourhood, PairView};
 use super::{Packed, Pair, PairKernel};
@@ -214,13 +214,9 @@ impl<const D: usize, P: Pass<D>> PairSums for Dit<'_, '_, P, D> {
     type Sums = P::Sums;
     type Out<'o> = P::Out<'o>;
     #[inline(always)]
-    fn has_sums(&self, i: usize) -> bool {
-        self.kernel.side[i].kind.is_fluid()
-    }
-    #[inline(always)]
-    fn partner(&self, j: usize) -> Partner {
-        let sj = &self.kernel.side[j];
-        partner(sj.kind, sj.dry)
+    fn particle(&self, i: usize) -> (Kind, bool) {
+        let si = &self.kernel.side[i];
+        (si.kind, si.dry)
     }
     #[inline(always)]
     fn start(&self, i: usize) -> P::Sums {

@@ -11,7 +11,7 @@
 use crate::filters::kernel_table::KernelTable;
 use crate::neighbours::{NeighbourList, Periodicity};
 use crate::particles::{Kind, Particles, Vector};
-use crate::passes::pair_loop::{self, PairBuffers, PairSums, Partner};
+use crate::passes::pair_loop::{self, PairBuffers, PairSums};
 use rayon::prelude::*;
 
 /// The FIT, or with `sph.fit = false` (order 0 only) standard SPH without it: the smoothed
@@ -97,12 +97,8 @@ impl<const D: usize> PairSums for Fit<'_, D> {
     type Sums = FitSums<D>;
     type Out<'a> = ((&'a mut f64, &'a mut f64), (&'a mut Vector<D>, &'a mut f64));
     #[inline(always)]
-    fn has_sums(&self, i: usize) -> bool {
-        self.kind[i].is_fluid()
-    }
-    #[inline(always)]
-    fn partner(&self, j: usize) -> Partner {
-        pair_loop::partner(self.kind[j], self.dry[j])
+    fn particle(&self, i: usize) -> (Kind, bool) {
+        (self.kind[i], self.dry[i])
     }
     #[inline(always)]
     fn start(&self, i: usize) -> FitSums<D> {

@@ -31,17 +31,6 @@ pub enum Partner {
     Neighbour,
 }
 
-/// The partner of a loop whose particles with sums are the fluid's and whose sums leave the
-/// dry particles out.
-#[inline(always)]
-pub fn partner(kind: Kind, dry: bool) -> Partner {
-    match (kind.is_fluid(), dry) {
-        (true, false) => Partner::Both,
-        (true, true) => Partner::Apart,
-        (false, _) => Partner::Neighbour,
-    }
-}
-
 /// A neighbour loop's work: per particle with sums (a fluid particle), sums started, fed
 /// every pair of its list, finished into the particle's output.
 pub trait PairSums: Sync {
@@ -51,10 +40,23 @@ pub trait PairSums: Sync {
     type Sums: Copy + Send + 'static;
     /// one particle's output record(s)
     type Out<'o>: Send;
-    /// Particle i has sums (the others only add their pairs to their neighbours' sums).
-    fn has_sums(&self, i: usize) -> bool;
+    /// Particle i's kind and whether it is dry: the fluid particles have sums (the others
+    /// only add their pairs to their neighbours' sums), and the dry ones are left out of them.
+    fn particle(&self, i: usize) -> (Kind, bool);
+    /// Particle i has sums.
+    #[inline(always)]
+    fn has_sums(&self, i: usize) -> bool {
+        self.particle(i).0.is_fluid()
+    }
     /// What j is to a particle with sums below it in its block.
-    fn partner(&self, j: usize) -> Partner;
+    #[inline(always)]
+    fn partner(&self, j: usize) -> Partner {
+        match self.particle(j) {
+            (kind, false) if kind.is_fluid() => Partner::Both,
+            (kind, true) if kind.is_fluid() => Partner::Apart,
+            _ => Partner::Neighbour,
+        }
+    }
     /// The sums of particle i before its first pair.
     fn start(&self, i: usize) -> Self::Sums;
     /// The pair (i, j)'s shared values, computed from i's side.

@@ -11,8 +11,8 @@
 
 use crate::filters::kernel_table::KernelTable;
 use crate::neighbours::{NeighbourList, Periodicity};
-use crate::particles::{Particles, Vector};
-use crate::passes::pair_loop::{self, PairBuffers, PairSums, Partner};
+use crate::particles::{Kind, Particles, Vector};
+use crate::passes::pair_loop::{self, PairBuffers, PairSums};
 use crate::passes::rates::Matrix;
 use rayon::prelude::*;
 
@@ -93,12 +93,8 @@ impl<const D: usize> PairSums for Detect<'_, D> {
     type Sums = (Matrix<D>, Vector<D>);
     type Out<'o> = &'o mut SurfacePoint<D>;
     #[inline(always)]
-    fn has_sums(&self, i: usize) -> bool {
-        self.p.kind[i].is_fluid()
-    }
-    #[inline(always)]
-    fn partner(&self, j: usize) -> Partner {
-        pair_loop::partner(self.p.kind[j], self.p.dry[j])
+    fn particle(&self, i: usize) -> (Kind, bool) {
+        (self.p.kind[i], self.p.dry[i])
     }
     #[inline(always)]
     fn start(&self, _i: usize) -> Self::Sums {

@@ -33,8 +33,8 @@ use super::free_surface::{self, SurfacePoint};
 use crate::case::ShiftingVelocity;
 use crate::filters::kernel_table::KernelTable;
 use crate::neighbours::{NeighbourList, Periodicity};
-use crate::particles::{Particles, Vector};
-use crate::passes::pair_loop::{self, PairBuffers, PairSums, Partner};
+use crate::particles::{Kind, Particles, Vector};
+use crate::passes::pair_loop::{self, PairBuffers, PairSums};
 use crate::passes::rates::ContinuityRate;
 use rayon::prelude::*;
 
@@ -229,12 +229,8 @@ impl<const D: usize> PairSums for ShiftLoop<'_, D> {
     type Sums = ShiftSums<D>;
     type Out<'o> = &'o mut Shift<D>;
     #[inline(always)]
-    fn has_sums(&self, i: usize) -> bool {
-        self.p.kind[i].is_fluid()
-    }
-    #[inline(always)]
-    fn partner(&self, j: usize) -> Partner {
-        pair_loop::partner(self.p.kind[j], self.p.dry[j])
+    fn particle(&self, i: usize) -> (Kind, bool) {
+        (self.p.kind[i], self.p.dry[i])
     }
     #[inline(always)]
     fn start(&self, i: usize) -> ShiftSums<D> {
