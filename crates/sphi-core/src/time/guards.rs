@@ -9,6 +9,14 @@ use crate::neighbours::{NeighbourList, Periodicity};
 use crate::particles::Vector;
 use rayon::prelude::*;
 
+/// The first index in 0..n with `hit`, whatever the thread count: the first hit of the
+/// first chunk that has one. A chunk of particles per parallel item, serially within it (an
+/// item per particle cost more than the test: docs/BENCHMARKS.md, twenty-second session).
+fn first_index(n: usize, hit: impl Fn(usize) -> bool + Sync) -> Option<usize> {
+    const CHUNK: usize = 4096;
+    (0..n.div_ceil(CHUNK)).into_par_iter().find_map_first(|c| (c * CHUNK..n.min((c + 1) * CHUNK)).find(|&i| hit(i)))
+}
+
 /// Errors that stop a run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SolverError {
@@ -185,7 +193,7 @@ impl<const D: usize> GuardRules<D> {
                 None
             }
         };
-        match (0..p.len()).into_par_iter().find_first(|&i| bad(i).is_some()) {
+        match first_index(p.len(), |i| bad(i).is_some()) {
             None => Ok(()),
             Some(i) => Err(SolverError::NonFinite {
                 field: bad(i).unwrap_or("state"),
@@ -275,7 +283,7 @@ impl<const D: usize> GuardWork<D> {
                 None => Ok(false),
             };
         }
-        if !(0..n).into_par_iter().any(|i| hit(st, i)) {
+        if first_index(n, |i| hit(st, i)).is_none() {
             return Ok(false);
         }
         self.keep.clear();
@@ -307,5 +315,27 @@ impl<const D: usize> GuardWork<D> {
     /// Heap bytes of the workspace.
     pub fn memory_bytes(&self) -> usize {
         crate::particles::bytes_of(&self.keep)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_index;
+
+    #[test]
+    fn first_index_is_the_lowest_hit_whatever_the_chunks_and_threads() {
+        // hits on both sides of a chunk edge and in a later chunk: the lowest is found, not
+        // the first a thread reaches
+        for hits in [vec![4095, 4096, 9000], vec![4096, 9000], vec![9000, 12_287], vec![0], vec![]] {
+            for threads in [1, 2] {
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+                for n in [1, 4096, 9001, 12_288] {
+                    let want = hits.iter().copied().find(|&i| i < n);
+                    let got = pool.install(|| first_index(n, |i| hits.contains(&i)));
+                    assert_eq!(got, want, "hits {hits:?}, n {n}, {threads} threads");
+                }
+            }
+        }
+        assert_eq!(first_index(0, |_| true), None);
     }
 }

@@ -7,6 +7,9 @@ use crate::passes::rates::Rates;
 use crate::scheme::Scheme;
 use rayon::prelude::*;
 
+/// Particles per parallel item of the reductions over particles.
+const CHUNK: usize = 4096;
+
 /// The coefficients of the limits, the floor below which the run stops, and the integrator
 /// the steps are taken with (the `[time]` table).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -49,12 +52,28 @@ impl StepRule {
         if let Some(dt) = self.fixed {
             return dt;
         }
-        // maxima are exact whatever the grouping: the same Δt for every thread count
-        let (umax, amax) = (0..pt.len())
-            .into_par_iter()
-            .filter(|&i| pt.kind[i].is_fluid())
-            .map(|i| (pt.vel[i].norm(), rates.momentum[i].acc.norm()))
+        // maxima are exact whatever the grouping: the same Δt for every thread count. The
+        // largest |u|² and |a|², then their roots: √ is correctly rounded and monotone, so
+        // √(max |u|²) is max √|u|², the same bits, with two roots instead of two per particle;
+        // a chunk at a time, serially within it (a per-particle parallel item cost more than
+        // its two norms: docs/BENCHMARKS.md)
+        let (u2, a2) = pt
+            .vel
+            .par_chunks(CHUNK)
+            .zip(rates.momentum.par_chunks(CHUNK))
+            .zip(pt.kind.par_chunks(CHUNK))
+            .map(|((v, m), k)| {
+                let (mut u2, mut a2) = (0.0f64, 0.0f64);
+                for ((v, m), k) in v.iter().zip(m).zip(k) {
+                    if k.is_fluid() {
+                        u2 = u2.max(v.norm_squared());
+                        a2 = a2.max(m.acc.norm_squared());
+                    }
+                }
+                (u2, a2)
+            })
             .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
+        let (umax, amax) = (u2.sqrt(), a2.sqrt());
         let dx = scheme.dx;
         // acoustic limit on the particle spacing (docs/THEORY.md, "stability")
         let mut dt = self.cfl * dx / (scheme.c + umax);
