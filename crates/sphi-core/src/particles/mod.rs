@@ -8,6 +8,11 @@ pub mod reorder;
 
 use nalgebra::SVector;
 
+/// Particles per parallel item of a reduction over the particles (the time step's maxima,
+/// the guards' searches): serial within it, as a parallel item per particle costs more than
+/// a test of one (docs/BENCHMARKS.md, twenty-second session).
+pub const REDUCTION_CHUNK: usize = 4096;
+
 /// Heap bytes of a Vec's buffer (its capacity).
 pub fn bytes_of<T>(v: &Vec<T>) -> usize {
     v.capacity() * std::mem::size_of::<T>()

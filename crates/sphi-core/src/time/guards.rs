@@ -6,14 +6,13 @@
 use super::state::RunState;
 use crate::case::GuardAction;
 use crate::neighbours::{NeighbourList, Periodicity};
-use crate::particles::Vector;
+use crate::particles::{Vector, REDUCTION_CHUNK};
 use rayon::prelude::*;
 
 /// The first index in 0..n with `hit`, whatever the thread count: the first hit of the
-/// first chunk that has one. A chunk of particles per parallel item, serially within it (an
-/// item per particle cost more than the test: docs/BENCHMARKS.md, twenty-second session).
+/// first chunk that has one ([`REDUCTION_CHUNK`] particles per parallel item).
 fn first_index(n: usize, hit: impl Fn(usize) -> bool + Sync) -> Option<usize> {
-    const CHUNK: usize = 4096;
+    const CHUNK: usize = REDUCTION_CHUNK;
     (0..n.div_ceil(CHUNK)).into_par_iter().find_map_first(|c| (c * CHUNK..n.min((c + 1) * CHUNK)).find(|&i| hit(i)))
 }
 

@@ -2,13 +2,10 @@
 //! limits (docs/THEORY.md, "Stability"); each part gives its own limit.
 
 use crate::case::{Integrator, Time};
-use crate::particles::Particles;
+use crate::particles::{Particles, REDUCTION_CHUNK as CHUNK};
 use crate::passes::rates::Rates;
 use crate::scheme::Scheme;
 use rayon::prelude::*;
-
-/// Particles per parallel item of the reductions over particles.
-const CHUNK: usize = 4096;
 
 /// The coefficients of the limits, the floor below which the run stops, and the integrator
 /// the steps are taken with (the `[time]` table).
@@ -55,8 +52,7 @@ impl StepRule {
         // maxima are exact whatever the grouping: the same Δt for every thread count. The
         // largest |u|² and |a|², then their roots: √ is correctly rounded and monotone, so
         // √(max |u|²) is max √|u|², the same bits, with two roots instead of two per particle;
-        // a chunk at a time, serially within it (a per-particle parallel item cost more than
-        // its two norms: docs/BENCHMARKS.md)
+        // a chunk at a time
         let (u2, a2) = pt
             .vel
             .par_chunks(CHUNK)
