@@ -103,9 +103,11 @@ def test_load_reads_a_cli_run(tmp_path, sphi_cmd):
         sphi.load(tmp_path / "nothing")
 
 
-def test_ctrl_c_stops_cleanly(tmp_path):
+@pytest.mark.parametrize("threads", [None, 2])
+def test_ctrl_c_stops_cleanly(tmp_path, threads):
     """SIGINT to a Python process running sphi.run: KeyboardInterrupt, and the run's files
-    are complete and loadable with status 'interrupted'."""
+    are complete and loadable with status 'interrupted' (on the default pool, and on a pool
+    of its own, where the solver is not on the main thread that handles signals)."""
     out = tmp_path / "int"
     # A process started in the background by a non-interactive shell (CI runners, nohup)
     # inherits SIGINT ignored, and Python then installs no KeyboardInterrupt handler; an
@@ -116,7 +118,7 @@ def test_ctrl_c_stops_cleanly(tmp_path):
         import sphi
         c = sphi.Case.from_toml({str(CASE)!r}).set("time.end", 100.0).set("output.snapshot_every", 0.001)
         try:
-            sphi.run(c, out={str(out)!r}, progress=False)
+            sphi.run(c, out={str(out)!r}, progress=False, threads={threads!r})
         except KeyboardInterrupt:
             print("KeyboardInterrupt raised")
             raise SystemExit(130)
@@ -136,6 +138,7 @@ def test_ctrl_c_stops_cleanly(tmp_path):
     assert "KeyboardInterrupt raised" in stdout
     r = sphi.load(out)
     assert r.summary["status"] == "interrupted"
+    assert threads is None or r.summary["threads"] == threads
     last = r.snapshot(-1)
     assert last["step"] == r.summary["steps"] and last["time"] > 0
     # the series end at the interrupted state
@@ -169,9 +172,12 @@ def test_hydrostatic_example_runs(tmp_path):
 def test_resume_continues_a_run_bit_identically(tmp_path):
     case = small(0.01).set("output.probe_every", 0.0007).set("output.snapshot_every", 0.0035)
     full = sphi.run(case, out=tmp_path / "full", overrides={"time.end": 0.02}, progress=False)
-    half = sphi.run(case, out=tmp_path / "half", progress=False)
+    # the first half on one thread, the rest on two: the same bits as the default pool's run
+    half = sphi.run(case, out=tmp_path / "half", progress=False, threads=1)
     assert half.summary["simulated_time"] < 0.0101
-    again = sphi.run(resume=tmp_path / "half", overrides={"time.end": 0.02}, progress=False)
+    assert half.summary["threads"] == 1
+    again = sphi.run(resume=tmp_path / "half", overrides={"time.end": 0.02}, progress=False, threads=2)
+    assert again.summary["threads"] == 2
     assert again.summary["status"] == "completed"
     assert again.summary["steps"] == full.summary["steps"]
     assert (tmp_path / "half" / "probes.csv").read_text() == (tmp_path / "full" / "probes.csv").read_text()
@@ -183,6 +189,10 @@ def test_resume_continues_a_run_bit_identically(tmp_path):
         sphi.resume(tmp_path)
     with pytest.raises(ValueError):
         sphi.run(case, resume=tmp_path / "half")
+    for bad in (0, -1, 70000):
+        with pytest.raises(ValueError, match="threads"):
+            sphi.run(case, out=tmp_path / "never", progress=False, threads=bad)
+    assert not (tmp_path / "never").exists()
 
 
 def periodic_box(n=20, order=0):

@@ -72,7 +72,7 @@ where
 }
 
 /// [`run`] with a caller's stop rule instead of the signal handlers.
-pub fn run_with<I, T>(args: I, stop: &mut dyn FnMut() -> bool) -> i32
+pub fn run_with<I, T>(args: I, stop: &mut (dyn FnMut() -> bool + Send)) -> i32
 where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
@@ -88,8 +88,8 @@ where
     let result = match (cli.command, cli.run) {
         (Some(Command::Filter(a)), _) => filter_cmd::run(&a),
         (Some(Command::Bench(a)), _) => bench_cmd::run(&a),
-        (Some(Command::Run(a)), _) | (None, Some(a)) => run_cmd::run(&a, stop),
-        (Some(Command::Resume(a)), _) => run_cmd::resume(&a.dir, &a.set, !a.quiet, stop),
+        (Some(Command::Run(a)), _) | (None, Some(a)) => run_cmd::with_threads(a.threads, || run_cmd::run(&a, stop)),
+        (Some(Command::Resume(a)), _) => run_cmd::with_threads(a.threads, || run_cmd::resume(&a.dir, &a.set, !a.quiet, stop)),
         (None, None) => Err(CliError::Usage("give a case file (sphi CASE.toml) or a command; see sphi --help".into())),
     };
     match result {

@@ -28,6 +28,10 @@ pub struct RunArgs {
     /// Replace the results of an earlier run in the output directory
     #[arg(long)]
     pub overwrite: bool,
+    /// Worker threads (default: RAYON_NUM_THREADS, else one per core); the results are the
+    /// same bits for any number
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
 }
 
 #[derive(clap::Args, Debug, Clone)]
@@ -40,6 +44,23 @@ pub struct ResumeArgs {
     /// No progress bar or log lines
     #[arg(long, short)]
     pub quiet: bool,
+    /// Worker threads (default: RAYON_NUM_THREADS, else one per core); the results are the
+    /// same bits for any number
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+}
+
+/// Run `f` on a pool of `threads` workers, or on rayon's global pool (RAYON_NUM_THREADS,
+/// else one per core) for `None`.
+pub fn with_threads<R: Send>(threads: Option<u16>, f: impl FnOnce() -> Result<R, CliError> + Send) -> Result<R, CliError> {
+    match threads {
+        None => f(),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n as usize)
+            .build()
+            .map_err(|e| CliError::Usage(format!("cannot start {n} threads: {e}")))?
+            .install(f),
+    }
 }
 
 /// Load and validate a case file with overrides.

@@ -24,11 +24,11 @@ fn args(end: f64, out: &Path) -> Vec<String> {
     a
 }
 
-fn never() -> impl FnMut() -> bool {
+fn never() -> impl FnMut() -> bool + Send {
     || false
 }
 
-fn run(args: &[String], stop: &mut dyn FnMut() -> bool) -> i32 {
+fn run(args: &[String], stop: &mut (dyn FnMut() -> bool + Send)) -> i32 {
     sphi_cli::run_with(args.iter().cloned(), stop)
 }
 
@@ -80,14 +80,23 @@ fn resumed_runs_are_bit_identical_to_an_uninterrupted_one() {
     let steps = summary["steps"].as_u64().unwrap();
     assert!(steps > 100, "{steps} steps: too few to test anything");
 
-    // T, then `sphi resume DIR --set time.end=2T`
-    assert_eq!(run(&args(t, &halves), &mut never()), 0);
+    // T on one thread (`--threads 1`), then `sphi resume DIR --set time.end=2T --threads 2`:
+    // the same bits as the run of 2T on the default pool
+    let mut first = args(t, &halves);
+    first.extend(["--threads".into(), "1".into()]);
+    assert_eq!(run(&first, &mut never()), 0);
+    let threads = |dir: &Path| {
+        let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+        s["threads"].as_u64().unwrap()
+    };
+    assert_eq!(threads(&halves), 1);
     let resume = |dir: &Path, extra: &[&str]| {
         let mut a: Vec<String> = vec!["sphi".into(), "resume".into(), dir.display().to_string(), "--quiet".into()];
         a.extend(extra.iter().map(|s| s.to_string()));
         run(&a, &mut never())
     };
-    assert_eq!(resume(&halves, &["--set", &format!("time.end={}", 2.0 * t)]), 0);
+    assert_eq!(resume(&halves, &["--set", &format!("time.end={}", 2.0 * t), "--threads", "2"]), 0);
+    assert_eq!(threads(&halves), 2);
     assert_same(&full, &halves);
 
     // interrupted after 61 steps (between samples), then resumed

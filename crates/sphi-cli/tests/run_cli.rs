@@ -162,6 +162,23 @@ fn short_hydrostatic_run_writes_everything() {
     }
 }
 
+/// `--threads` takes a positive count: 0 or a word is a usage error naming the option, and
+/// nothing is run or written.
+#[test]
+fn threads_must_be_a_positive_count() {
+    let dir = tmpdir("threads");
+    let out = dir.join("run");
+    for bad in ["0", "two", "1.5"] {
+        for cmd in [vec!["cases/hydrostatic.toml", "--threads", bad, "--out", out.to_str().unwrap()], vec!["resume", out.to_str().unwrap(), "--threads", bad]] {
+            let (code, _, err) = sphi(&cmd);
+            assert_eq!(code, 2, "{cmd:?}: {err}");
+            assert!(err.contains("--threads"), "{cmd:?}: {err}");
+            assert!(!out.exists(), "{cmd:?} wrote {}", out.display());
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn initial_file_relative_to_the_case_is_read_copied_and_resumable() {
     let dir = tmpdir("initial");

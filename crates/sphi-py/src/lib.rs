@@ -385,45 +385,75 @@ fn toml_to_dict<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>>
 /// disk). Into a directory that holds an earlier run's results it raises FileExistsError
 /// unless `overwrite`.
 #[pyfunction]
-#[pyo3(signature = (text, out, progress=true, overwrite=false))]
-fn run_case(py: Python<'_>, text: &str, out: &str, progress: bool, overwrite: bool) -> PyResult<()> {
+#[pyo3(signature = (text, out, progress=true, overwrite=false, threads=None))]
+fn run_case(py: Python<'_>, text: &str, out: &str, progress: bool, overwrite: bool, threads: Option<i64>) -> PyResult<()> {
+    let threads = thread_count(threads)?;
     let case = sphi_core::case::Case::from_toml_str(text, &[]).map_err(case_err)?;
     let dir = std::path::Path::new(out);
     sphi_cli::run_cmd::check_fresh(dir, overwrite, "overwrite=True").map_err(|e| pyo3::exceptions::PyFileExistsError::new_err(e.to_string()))?;
-    with_signals(py, |stop| sphi_cli::run_cmd::simulate(&case, dir, progress, stop))
+    with_signals(py, threads, |stop| sphi_cli::run_cmd::simulate(&case, dir, progress, stop))
 }
 
 /// Continue the run in `out` from its checkpoint, with `overrides` ("dotted.key=value")
 /// applied to its case, appending to its outputs (as `sphi resume`).
 #[pyfunction]
-#[pyo3(signature = (out, overrides, progress=true))]
-fn resume_case(py: Python<'_>, out: &str, overrides: Vec<String>, progress: bool) -> PyResult<()> {
-    with_signals(py, |stop| sphi_cli::run_cmd::resume(std::path::Path::new(out), &overrides, progress, stop))
+#[pyo3(signature = (out, overrides, progress=true, threads=None))]
+fn resume_case(py: Python<'_>, out: &str, overrides: Vec<String>, progress: bool, threads: Option<i64>) -> PyResult<()> {
+    let threads = thread_count(threads)?;
+    with_signals(py, threads, |stop| sphi_cli::run_cmd::resume(std::path::Path::new(out), &overrides, progress, stop))
 }
 
-/// Run `f` without the GIL, handing it a stop rule that lets Python handle signals every
-/// 0.1 s; CLI errors become Python exceptions.
-fn with_signals<F>(py: Python<'_>, f: F) -> PyResult<()>
+/// `threads=` of `run`/`resume`: None (rayon's default pool) or a count of 1 to 65535.
+fn thread_count(threads: Option<i64>) -> PyResult<Option<u16>> {
+    match threads {
+        None => Ok(None),
+        Some(n) => match u16::try_from(n) {
+            Ok(n) if n >= 1 => Ok(Some(n)),
+            _ => Err(PyValueError::new_err(format!("threads must be a count from 1 to 65535, got {n}"))),
+        },
+    }
+}
+
+/// Run `f` without the GIL on `threads` workers (None: rayon's default pool), with a stop
+/// rule that lets Python handle signals every 0.1 s; CLI errors become Python exceptions.
+/// Python runs its signal handlers on the main thread only, so with a pool of its own the
+/// solver runs on a thread of that pool while this thread polls them.
+fn with_signals<F>(py: Python<'_>, threads: Option<u16>, f: F) -> PyResult<()>
 where
     F: FnOnce(&mut dyn FnMut() -> bool) -> Result<(), sphi_cli::CliError> + Send,
 {
+    use std::sync::atomic::{AtomicBool, Ordering};
     let mut pending: Option<PyErr> = None;
     let result = py.detach(|| {
-        let mut last = std::time::Instant::now();
-        let mut stop = || {
-            if last.elapsed().as_secs_f64() < 0.1 {
-                return false;
-            }
-            last = std::time::Instant::now();
-            Python::attach(|py| match py.check_signals() {
-                Ok(()) => false,
-                Err(e) => {
-                    pending = Some(e);
-                    true
-                }
-            })
+        let mut check = || {
+            Python::attach(|py| py.check_signals()).map_err(|e| pending = Some(e)).is_err()
         };
-        f(&mut stop)
+        let Some(n) = threads else {
+            let mut last = std::time::Instant::now();
+            let mut stop = || {
+                if last.elapsed().as_secs_f64() < 0.1 {
+                    return false;
+                }
+                last = std::time::Instant::now();
+                check()
+            };
+            return f(&mut stop);
+        };
+        let flag = AtomicBool::new(false);
+        std::thread::scope(|s| {
+            let solver = s.spawn(|| sphi_cli::run_cmd::with_threads(Some(n), || f(&mut || flag.load(Ordering::Relaxed))));
+            let mut last = std::time::Instant::now();
+            while !solver.is_finished() {
+                std::thread::sleep(std::time::Duration::from_millis(10));
+                if !flag.load(Ordering::Relaxed) && last.elapsed().as_secs_f64() >= 0.1 {
+                    last = std::time::Instant::now();
+                    if check() {
+                        flag.store(true, Ordering::Relaxed);
+                    }
+                }
+            }
+            solver.join().unwrap_or_else(|_| Err(sphi_cli::CliError::Solver("the solver's thread panicked".into())))
+        })
     });
     match result {
         Ok(()) => Ok(()),

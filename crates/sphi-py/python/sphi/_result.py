@@ -106,7 +106,7 @@ def load(run_dir: PathLike) -> Result:
     return Result(run_dir)
 
 
-def resume(run_dir: PathLike, overrides: Optional[Mapping[str, Any]] = None, progress: bool = True) -> Result:
+def resume(run_dir: PathLike, overrides: Optional[Mapping[str, Any]] = None, progress: bool = True, threads: Optional[int] = None) -> Result:
     """Continue the run in ``run_dir`` from its checkpoint (``checkpoint.h5``, written every
     ``output.checkpoint_every_minutes``, on Ctrl-C and when a run ends), appending to its
     outputs, and return its :class:`sphi.Result`::
@@ -114,10 +114,10 @@ def resume(run_dir: PathLike, overrides: Optional[Mapping[str, Any]] = None, pro
         r = sphi.resume("runs/hydrostatic", overrides={"time.end": 30.0})
 
     With no overrides but ``time.end`` (and output keys) the result is bit-identical to a
-    run that was never stopped.
+    run that was never stopped, on any number of ``threads`` (as in :func:`sphi.run`).
     """
     sets = [f"{k}={_sphi.toml_literal(v)}" for k, v in (overrides or {}).items()]
-    _sphi.resume_case(os.fspath(run_dir), sets, progress)
+    _sphi.resume_case(os.fspath(run_dir), sets, progress, threads)
     return Result(run_dir)
 
 
@@ -132,6 +132,7 @@ def run(
     progress: bool = True,
     resume: Optional[PathLike] = None,
     overwrite: bool = False,
+    threads: Optional[int] = None,
 ) -> Result:
     """Run a case (a :class:`sphi.Case` or the path of a case file) and return its
     :class:`sphi.Result`.
@@ -148,6 +149,9 @@ def run(
     ``sphi.load(out)`` reads what was written. A solver failure raises RuntimeError, with
     the results so far (and the last good state as a checkpoint) on disk.
 
+    ``threads`` is the number of worker threads (default: ``RAYON_NUM_THREADS``, else one
+    per core); the results are the same bits for any number.
+
     ``resume=RUN_DIR`` continues that run from its checkpoint instead (``case`` and ``out``
     are not given; ``overrides`` apply to the run's case, e.g. ``{"time.end": 30}``), as
     ``sphi resume RUN_DIR`` does; see :func:`sphi.resume`.
@@ -155,7 +159,7 @@ def run(
     if resume is not None:
         if case is not None or out is not None:
             raise ValueError("give either a case (and out) or resume=RUN_DIR, not both")
-        return _resume(resume, overrides=overrides, progress=progress)
+        return _resume(resume, overrides=overrides, progress=progress, threads=threads)
     if case is None:
         raise TypeError("run() needs a case (a sphi.Case or a case file) or resume=RUN_DIR")
     if not isinstance(case, Case):
@@ -168,5 +172,5 @@ def run(
     d = this.to_dict()
     if out is None:
         out = d.get("output", {}).get("dir") or os.path.join("runs", d.get("name", "run"))
-    _sphi.run_case(this.to_toml(), os.fspath(out), progress, overwrite)
+    _sphi.run_case(this.to_toml(), os.fspath(out), progress, overwrite, threads)
     return Result(out)
