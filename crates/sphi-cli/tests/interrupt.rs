@@ -9,13 +9,15 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// The hydrostatic tank for a long time, snapshots every 1 ms of simulated time.
-fn start(out: &Path) -> Child {
+/// The hydrostatic tank for a long time, snapshots every 1 ms of simulated time, with
+/// `extra` arguments.
+fn start(out: &Path, extra: &[&str]) -> Child {
     let _ = std::fs::remove_dir_all(out);
     Command::new(env!("CARGO_BIN_EXE_sphi"))
         .current_dir(root())
         .args(["cases/hydrostatic.toml", "--set", "time.end=100", "--set", "output.snapshot_every=0.001", "--set", "output.probe_every=0.0005", "--quiet", "--out"])
         .arg(out)
+        .args(extra)
         .stderr(Stdio::piped())
         .spawn()
         .expect("start sphi")
@@ -54,7 +56,8 @@ fn read_series(path: &Path) -> Vec<Vec<f64>> {
 #[test]
 fn sigint_ends_the_run_cleanly() {
     let out = std::env::temp_dir().join(format!("sphi-test-sigint-{}", std::process::id()));
-    let child = start(&out);
+    // on a pool of its own, whose workers run the time loop and its stop rule
+    let child = start(&out, &["--threads", "2"]);
     wait_for_snapshots(&out, 3);
     signal(&child, "-INT");
     let res = child.wait_with_output().unwrap();
@@ -65,6 +68,7 @@ fn sigint_ends_the_run_cleanly() {
     assert!(out.join("checkpoint.h5").exists(), "a checkpoint is written");
     let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "interrupted");
+    assert_eq!(summary["threads"], 2);
     // the last snapshot is the interrupted state, and the series end there too
     let index = sphi_cli::output::snapshot_index(&out.join("particles.h5")).unwrap();
     let (_, t_last, step_last) = index.last().unwrap().clone();
@@ -78,7 +82,7 @@ fn sigint_ends_the_run_cleanly() {
 #[test]
 fn sigkill_leaves_readable_results() {
     let out = std::env::temp_dir().join(format!("sphi-test-sigkill-{}", std::process::id()));
-    let mut child = start(&out);
+    let mut child = start(&out, &[]);
     wait_for_snapshots(&out, 4);
     signal(&child, "-KILL");
     child.wait().unwrap();
