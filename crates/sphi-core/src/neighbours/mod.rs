@@ -75,6 +75,14 @@ impl<const D: usize> Periodicity<D> {
         let mut d = a - b;
         for (k, p) in self.period.iter().enumerate() {
             if let Some(l) = p {
+                // Most pairs are within half a period, where n = ±0 with d's sign (r's), told
+                // without the division: |d| < l/2 exactly when d/l rounds below ½ (that is
+                // |d|/l < ½ − 2⁻⁵⁵, and the largest double below l/2 is at most
+                // l/2 (1 − 2⁻⁵³)), so the same bits.
+                if d[k].abs() < 0.5 * l {
+                    d[k] -= l * 0.0f64.copysign(d[k]);
+                    continue;
+                }
                 // (d/l).round() without the libm call `round` compiles to on baseline
                 // x86-64 (9% of a periodic run's time): the same value, bit for bit, for
                 // the |d/l| < 1.5 of wrapped positions (round is half away from zero)
@@ -226,6 +234,20 @@ mod tests {
         }
         let nan = per.displacement(&Vector::<2>::new(f64::NAN, 0.0), &Vector::<2>::zeros());
         assert!(nan[0].is_nan());
+        // d itself within 64 ulps of l/2 (the fast path's bound) and of l (½ − 2⁻⁵³), both
+        // signs, for periods of either rounding
+        for l in [3.2, 1.0, 0.7, 1.0 / 3.0, 2.0f64.sqrt(), 1e-3, 12345.678] {
+            let per = Periodicity::<2> { lo: Vector::<2>::zeros(), period: [Some(l), None] };
+            for c in [0.5 * l, l * (0.5 - f64::EPSILON / 2.0)] {
+                for k in -64i64..=64 {
+                    for d in [f64::from_bits((c.to_bits() as i64 + k) as u64), -f64::from_bits((c.to_bits() as i64 + k) as u64)] {
+                        let got = per.displacement(&Vector::<2>::new(d, 0.0), &Vector::<2>::zeros())[0];
+                        let want = d - l * (d / l).round();
+                        assert_eq!(got.to_bits(), want.to_bits(), "L = {l}, d = {d:e}: {got} vs {want}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]
