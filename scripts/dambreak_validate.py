@@ -6,10 +6,10 @@ docs/VALIDATION.md ("Dam break") and PNG plots into docs/figures/.
 
 Methods (the `--set` keys each one changes from the case file):
 * wcsph      standard WCSPH: Tait EOS, Monaghan artificial viscosity, no density diffusion
-* delta-sph  the case as shipped: WCSPH + δ-SPH density diffusion (δ = 0.1)
+* delta-sph  WCSPH + δ-SPH density diffusion (δ = 0.1), the case's method until 2026-12-25
 * delta-sph-nofit  the same without the FIT (sph.fit = false: ⟨ρ_h⟩ = ρ, ũ = u), textbook
              WCSPH as the reference codes run it (cases/bench_dambreak.toml)
-* delta-sph-verlet  the shipped method with the Verlet integrator (one evaluation per step)
+* delta-sph-verlet  delta-sph with the Verlet integrator (one evaluation per step)
 * les        explicit LES: δ-SPH + a Smagorinsky eddy viscosity (C_s = 0.12), no artificial viscosity
 * sph-i-1    SPH-i n = 1: the pressure equation (5.30) with α, quintic spline, N_n = 19,
              lattice correction, surface fallback, particle shifting
@@ -18,8 +18,10 @@ Methods (the `--set` keys each one changes from the case file):
              u_j for ũ_j in (5.21), docs/THEORY.md)
 * sph-i-1-cons-verlet  sph-i-1-cons with the Verlet integrator
 * n0-shift, n1-shift  scripts/accuracy.py's methods of the same names: δ-SPH with δ+ shifting
-             (A = 2, volume relaxation 0.01), and SPH-i n = 1 (FIT, quintic spline, lattice
-             correction, motion with ũ, surface fallback) with the same shifting
+             (A = 2, volume relaxation 0.01) — the case as shipped since 2026-12-25 —, and
+             SPH-i n = 1 (FIT, quintic spline, lattice correction, motion with ũ, surface
+             fallback) with the same shifting
+(every method but n0-shift and n1-shift turns the case's δ+ shifting off)
 Plots need matplotlib (the .venv of scripts/test has it).
 """
 
@@ -35,14 +37,16 @@ import dambreak_report  # noqa: E402
 from accuracy import CASES as ACCURACY_CASES  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
-SPHI_I = ["pressure.model=equation", "sph.kernel=quintic-spline", "sph.neighbours=19", "sph.lattice_correction=true",
-          "sph.surface_fallback=0.9", "sph.shifting=2.0"]
+# the case's δ+ shifting off (it ships it since 2026-12-25): the methods below are measured without it
+UNSHIFTED = ["sph.shifting=0", "sph.shifting_free_surface=completeness", "sph.shifting_volume_relaxation=0"]
+SPHI_I = UNSHIFTED + ["pressure.model=equation", "sph.kernel=quintic-spline", "sph.neighbours=19", "sph.lattice_correction=true",
+                      "sph.surface_fallback=0.9", "sph.shifting=2.0"]
 METHODS = {
-    "wcsph": ["pressure.delta=0.0"],
-    "delta-sph": [],
-    "delta-sph-nofit": ["sph.fit=false"],
-    "delta-sph-verlet": ["time.integrator=verlet"],
-    "les": ["viscosity.smagorinsky=0.12", "viscosity.artificial=0.0"],
+    "wcsph": UNSHIFTED + ["pressure.delta=0.0"],
+    "delta-sph": UNSHIFTED,
+    "delta-sph-nofit": UNSHIFTED + ["sph.fit=false"],
+    "delta-sph-verlet": UNSHIFTED + ["time.integrator=verlet"],
+    "les": UNSHIFTED + ["viscosity.smagorinsky=0.12", "viscosity.artificial=0.0"],
     "sph-i-1": SPHI_I + ["sph.order=1"],
     "sph-i-2": SPHI_I + ["sph.order=2"],
     "sph-i-1-cons": SPHI_I + ["sph.order=1", "sph.divergence=defiltered"],
@@ -99,7 +103,7 @@ def plots(results, out_png):
     import h5py
     import numpy as np
 
-    name, d = next((r for r in results if r[0] == "delta-sph"), results[0])
+    name, d = next((r for r in results if r[0] == "n0-shift"), results[0])
     with h5py.File(d / "particles.h5", "r") as f:
         groups = sorted(k for k in f if k.startswith("snapshot_"))
         times = [f[g].attrs["time"] for g in groups]

@@ -32,10 +32,16 @@ GOLDEN = ROOT / "scripts" / "golden.json"
 SPHI_I = ["pressure.model=equation", "sph.kernel=quintic-spline", "sph.neighbours=19", "sph.lattice_correction=true",
           "sph.surface_fallback=0.9", "sph.shifting=2.0"]
 
+# cases/dambreak.toml's method before it shipped δ+ shifting (2026-12-25): the variants of
+# the dam break keep the method they were recorded with
+DB_UNSHIFTED = ["sph.shifting=0", "sph.shifting_free_surface=completeness", "sph.shifting_volume_relaxation=0"]
+
 # name: (case file, overrides); each end time gives 100–300 steps
 RUNS = {
     "bench_dambreak": ("bench_dambreak", ["time.end=0.002"]),
     "dambreak": ("dambreak", ["time.end=0.025"]),
+    # the dam break's δ-SPH without shifting: "dambreak" as recorded before the case shipped δ+
+    "dambreak_delta_sph": ("dambreak", ["time.end=0.025"] + DB_UNSHIFTED),
     "hydrostatic": ("hydrostatic", ["time.end=0.035"]),
     "wave": ("wave", ["time.end=0.06"]),
     "wave_case1": ("wave_case1", ["time.end=0.01"]),
@@ -46,14 +52,14 @@ RUNS = {
     "wetbed_d058": ("wetbed_d058", ["time.end=0.012"]),
     "wetbed_d070": ("wetbed_d070", ["time.end=0.012"]),
     # variants: every method key the shipped cases leave at one value
-    "dambreak_sphi1_cons": ("dambreak", ["time.end=0.025"] + SPHI_I + ["sph.order=1", "sph.divergence=defiltered"]),
-    "dambreak_sphi2": ("dambreak", ["time.end=0.025"] + SPHI_I + ["sph.order=2", "pressure.clamp_tension=true"]),
-    "dambreak_les": ("dambreak", ["time.end=0.025", "viscosity.smagorinsky=0.12", "viscosity.artificial=0.0",
+    "dambreak_sphi1_cons": ("dambreak", ["time.end=0.025"] + DB_UNSHIFTED + SPHI_I + ["sph.order=1", "sph.divergence=defiltered"]),
+    "dambreak_sphi2": ("dambreak", ["time.end=0.025"] + DB_UNSHIFTED + SPHI_I + ["sph.order=2", "pressure.clamp_tension=true"]),
+    "dambreak_les": ("dambreak", ["time.end=0.025"] + DB_UNSHIFTED + ["viscosity.smagorinsky=0.12", "viscosity.artificial=0.0",
                                   "pressure.model=linear", "sph.neighbour_search=kd-tree", "sph.neighbour_skin=0"]),
-    "dambreak_walls": ("dambreak", ["time.end=0.025", "boundary.force=lennard-jones", "boundary.strength=5.0",
+    "dambreak_walls": ("dambreak", ["time.end=0.025"] + DB_UNSHIFTED + ["boundary.force=lennard-jones", "boundary.strength=5.0",
                                     "boundary.pressure=none", "boundary.layout=rows", "viscosity.artificial_all_pairs=true",
                                     "viscosity.artificial_walls=true", "particles.reorder_every=0"]),
-    "dambreak_mk": ("dambreak", ["time.end=0.025", "boundary.force=monaghan-kajtar", "boundary.strength=2.0",
+    "dambreak_mk": ("dambreak", ["time.end=0.025"] + DB_UNSHIFTED + ["boundary.force=monaghan-kajtar", "boundary.strength=2.0",
                                  "sph.fit=false", "pressure.hydrostatic_diffusion=false", "sph.shifting=1.0"]),
     "hydrostatic_sphi1": ("hydrostatic", ["time.end=0.035", "sph.order=1"]),
     "hydrostatic_min": ("hydrostatic", ["time.end=0.035", "sph.order=1", "sph.surface_fallback_pair=min", "sph.motion=defiltered",
@@ -76,10 +82,10 @@ RUNS = {
     # fields of the pass before the DIT in one loop), and at a free surface and walls
     "taylor_green_antuono": ("taylor_green", ["time.end=0.05", "particles.spacing=0.025", "pressure.delta_gradients=true",
                                               "viscosity.normalise=true"]),
-    "dambreak_antuono": ("dambreak", ["time.end=0.025", "pressure.delta_gradients=true"]),
+    "dambreak_antuono": ("dambreak", ["time.end=0.025"] + DB_UNSHIFTED + ["pressure.delta_gradients=true"]),
     # the gradient correction at a free surface and walls (left out below the full-support
     # completeness and where a wall particle is in the support)
-    "dambreak_sphi1_gc": ("dambreak", ["time.end=0.025"] + SPHI_I + ["sph.order=1", "sph.divergence=defiltered",
+    "dambreak_sphi1_gc": ("dambreak", ["time.end=0.025"] + DB_UNSHIFTED + SPHI_I + ["sph.order=1", "sph.divergence=defiltered",
                                                                       "sph.gradient_correction=true"]),
     "periodic_wave": ("periodic_wave", ["time.end=0.03"]),
 }

@@ -90,9 +90,8 @@ fn the_shift_and_the_free_surface_detection_keep_the_gather_s_state_bit_for_bit(
         // the shift moved the particles: without it the state differs
         let mut unshifted = set.to_vec();
         unshifted.push("sph.shifting=0");
-        if file.starts_with("periodic_wave") {
-            unshifted.push("sph.shifting_volume_relaxation=0"); // a δ+ key: needs the shift
-        }
+        // a δ+ key the periodic wave and the dam break set: it needs the shift
+        unshifted.push("sph.shifting_volume_relaxation=0");
         assert!(state_after(file, &unshifted, 10, 1, 1) != gather, "{file} {set:?}: the shift did nothing");
     }
 }

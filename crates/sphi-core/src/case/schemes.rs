@@ -17,13 +17,27 @@ pub struct NamedScheme {
     pub keys: &'static [(&'static str, &'static str)],
 }
 
-/// Standard weakly compressible SPH: Tait, Monaghan's artificial viscosity, n = 0.
+/// Standard weakly compressible SPH: Tait, Monaghan's artificial viscosity, n = 0, no
+/// particle shifting (a case's own shifting, e.g. the dam break's δ+, is not WCSPH's).
 const WCSPH: &[(&str, &str)] = &[
     ("sph.order", "0"),
     ("sph.kernel", "\"wendland-c2\""),
     ("pressure.model", "\"tait\""),
     ("pressure.delta", "0.0"),
     ("viscosity.artificial", "0.02"),
+    ("sph.shifting", "0.0"),
+    ("sph.shifting_volume_relaxation", "0.0"),
+];
+
+/// δ-SPH's keys (Molteni & Colagrossi 2009), without shifting as for WCSPH.
+const DELTA_SPH: &[(&str, &str)] = &[
+    ("pressure.delta", "0.1"),
+    ("sph.order", "0"),
+    ("sph.kernel", "\"wendland-c2\""),
+    ("pressure.model", "\"tait\""),
+    ("viscosity.artificial", "0.02"),
+    ("sph.shifting", "0.0"),
+    ("sph.shifting_volume_relaxation", "0.0"),
 ];
 
 /// The SPH-i keys of the thesis's dam break (scripts/dambreak_validate.py).
@@ -34,6 +48,10 @@ const SPH_I: &[(&str, &str)] = &[
     ("sph.lattice_correction", "true"),
     ("sph.surface_fallback", "0.9"),
     ("sph.shifting", "2.0"),
+    // the shifting these keys were measured with (the completeness rule, no volume
+    // relaxation, which the pressure equation could not take: it acts through ρ → p)
+    ("sph.shifting_free_surface", "\"completeness\""),
+    ("sph.shifting_volume_relaxation", "0.0"),
 ];
 
 /// SPH-i n = 1 as one configuration for every case (issue 27 item 5; docs/VALIDATION.md,
@@ -69,12 +87,12 @@ pub const SCHEMES: &[NamedScheme] = &[
     NamedScheme {
         name: "delta-sph",
         about: "δ-SPH (Molteni & Colagrossi 2009): WCSPH with density diffusion δ = 0.1",
-        keys: &[("pressure.delta", "0.1"), ("sph.order", "0"), ("sph.kernel", "\"wendland-c2\""), ("pressure.model", "\"tait\""), ("viscosity.artificial", "0.02")],
+        keys: DELTA_SPH,
     },
     NamedScheme {
         name: "delta-sph-nofit",
         about: "δ-SPH without the FIT (textbook WCSPH as DualSPHysics runs it)",
-        keys: &[("sph.fit", "false"), ("pressure.delta", "0.1"), ("sph.order", "0"), ("sph.kernel", "\"wendland-c2\""), ("pressure.model", "\"tait\""), ("viscosity.artificial", "0.02")],
+        keys: &[("sph.fit", "false")],
     },
     NamedScheme { name: "sph-i", about: "SPH-i n = 1, one configuration for every case: quintic spline, lattice correction, surface fallback, motion with u, δ+ shifting", keys: SPH_I_ONE },
     NamedScheme { name: "sph-i-1", about: "SPH-i n = 1: the pressure equation (5.30), quintic spline, N_n = 19, lattice correction, surface fallback, shifting", keys: &[("sph.order", "1")] },
@@ -87,9 +105,16 @@ pub const SCHEMES: &[NamedScheme] = &[
 ];
 
 impl NamedScheme {
-    /// Every key the scheme sets: its own, then (for `sph-i-<n>`) the SPH-i base's.
+    /// Every key the scheme sets: its own, then (for `sph-i-<n>` and `delta-sph-<variant>`)
+    /// the SPH-i or δ-SPH base's.
     pub fn all_keys(&self) -> impl Iterator<Item = &'static (&'static str, &'static str)> {
-        let base: &'static [(&str, &str)] = if self.name.starts_with("sph-i-") { SPH_I } else { &[] };
+        let base: &'static [(&str, &str)] = if self.name.starts_with("sph-i-") {
+            SPH_I
+        } else if self.name.starts_with("delta-sph-") {
+            DELTA_SPH
+        } else {
+            &[]
+        };
         self.keys.iter().chain(base)
     }
 }
