@@ -75,8 +75,9 @@ def test_hydrostatic_example_oscillates_about_the_hydrostatic_pressure(tmp_path)
 def test_dambreak_example_front_runs_along_the_bed(tmp_path):
     """cases/dambreak.toml at Δx = 0.03 m to t √(g/H) = 2 (before the front reaches the right
     wall): the front leaves the column's face, runs forward monotonically at a speed below
-    the ideal-fluid bound 2 √(gH) (Ritter) and above 1.2 √(gH) (measured 1.53 between
-    t √(g/H) = 1 and 2; 1.86 at Δx = 0.005, docs/VALIDATION.md), the kinetic energy comes
+    the ideal-fluid bound 2 √(gH) (Ritter) and above 1.2 √(gH) (measured 1.52 between
+    t √(g/H) = 1 and 2, δ-SPH alone 1.53; just before the wall 1.93 at Δx = 0.005,
+    docs/VALIDATION.md), the kinetic energy comes
     from the potential energy with some dissipated but none created, and k̃ is a small part
     of it."""
     pytest.importorskip("matplotlib")
