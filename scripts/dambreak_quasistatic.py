@@ -53,32 +53,37 @@ def column_top(y, dx):
     return top + 0.5 * dx
 
 
+def snapshots(run, window, H, g):
+    """(time, snapshot, fluid mask) of each snapshot of the run in the window of t√(g/H)."""
+    tscale = math.sqrt(g / H)
+    with h5py.File(Path(run) / "particles.h5", "r") as f:
+        for name in sorted(k for k in f if k.startswith("snapshot_")):
+            snap = f[name]
+            t = float(snap.attrs["time"])
+            if window[0] <= t * tscale <= window[1]:
+                yield t, snap, snap["kind"][()] == 0
+
+
 def measure(run, window=WINDOW, H=0.3, wall_x=1.6, rho0=1000.0, g=9.81):
     run = Path(run)
     s = json.loads((run / "summary.json").read_text())
     dx = s["dx"]
     tscale = math.sqrt(g / H)
     rows = []
-    with h5py.File(run / "particles.h5", "r") as f:
-        for name in sorted(k for k in f if k.startswith("snapshot_")):
-            snap = f[name]
-            t = float(snap.attrs["time"])
-            if not window[0] <= t * tscale <= window[1]:
-                continue
-            fl = snap["kind"][()] == 0
-            x = snap["position"][()][fl]
-            p = snap["pressure"][()][fl]
-            strip = x[:, 0] >= wall_x - 3.0 * dx
-            eta = column_top(x[strip, 1], dx)
-            near = x[:, 0] >= wall_x - 2.0 * dx
-            vel = snap["velocity"][()][fl]
-            sheet = near & (x[:, 1] > 0.2 * H)
-            vy = float(vel[sheet, 1].mean()) if sheet.any() else float("nan")
-            pw = []
-            for yh in HEIGHTS:
-                band = near & (np.abs(x[:, 1] - yh * H) < dx)
-                pw.append(p[band].mean() if band.any() else float("nan"))
-            rows.append((t, eta, pw, vy))
+    for t, snap, fl in snapshots(run, window, H, g):
+        x = snap["position"][()][fl]
+        p = snap["pressure"][()][fl]
+        strip = x[:, 0] >= wall_x - 3.0 * dx
+        eta = column_top(x[strip, 1], dx)
+        near = x[:, 0] >= wall_x - 2.0 * dx
+        vel = snap["velocity"][()][fl]
+        sheet = near & (x[:, 1] > 0.2 * H)
+        vy = float(vel[sheet, 1].mean()) if sheet.any() else float("nan")
+        pw = []
+        for yh in HEIGHTS:
+            band = near & (np.abs(x[:, 1] - yh * H) < dx)
+            pw.append(p[band].mean() if band.any() else float("nan"))
+        rows.append((t, eta, pw, vy))
     if not rows:
         return None
     ts = np.array([r[0] for r in rows])
@@ -112,28 +117,21 @@ def bed(run, window, H=0.3, width=1.6, rho0=1000.0, g=9.81, columns=(0.2, 1.4, 0
     """The bed row's pressure against the weight of each column (see the module's note)."""
     run = Path(run)
     dx = json.loads((run / "summary.json").read_text())["dx"]
-    tscale = math.sqrt(g / H)
     ratios, inside, last = [], 0, None
     edges = np.arange(columns[0], columns[1] + 1e-9, columns[2])
-    with h5py.File(run / "particles.h5", "r") as f:
-        for name in sorted(k for k in f if k.startswith("snapshot_")):
-            snap = f[name]
-            t = float(snap.attrs["time"])
-            if not window[0] <= t * tscale <= window[1]:
+    for t, snap, fl in snapshots(run, window, H, g):
+        x = snap["position"][()][fl]
+        p = snap["pressure"][()][fl]
+        m = snap["mass"][()][fl]
+        for a, b in zip(edges[:-1], edges[1:]):
+            col = (x[:, 0] >= a) & (x[:, 0] < b) & (x[:, 1] >= 0.0)
+            row = col & (x[:, 1] < dx)
+            if not row.any():
                 continue
-            fl = snap["kind"][()] == 0
-            x = snap["position"][()][fl]
-            p = snap["pressure"][()][fl]
-            m = snap["mass"][()][fl]
-            for a, b in zip(edges[:-1], edges[1:]):
-                col = (x[:, 0] >= a) & (x[:, 0] < b) & (x[:, 1] >= 0.0)
-                row = col & (x[:, 1] < dx)
-                if not row.any():
-                    continue
-                depth = m[col].sum() / (rho0 * (b - a))
-                ratios.append(p[row].mean() / (rho0 * g * (depth - 0.5 * dx)))
-            inside = int(((x[:, 1] < 0.0) | (x[:, 0] < 0.0) | (x[:, 0] > width)).sum())
-            last = t
+            depth = m[col].sum() / (rho0 * (b - a))
+            ratios.append(p[row].mean() / (rho0 * g * (depth - 0.5 * dx)))
+        inside = int(((x[:, 1] < 0.0) | (x[:, 0] < 0.0) | (x[:, 0] > width)).sum())
+        last = t
     if not ratios:
         return None
     r = np.array(ratios)
